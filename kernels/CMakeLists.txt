@@ -1,0 +1,9 @@
+add_library(dem_kernels STATIC
+  particles.cpp cell.cpp binning.cpp neighbor.cpp force.cpp integrator.cpp
+  diagnostics.cpp simulation.cpp)
+target_include_directories(dem_kernels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(dem_kernels PUBLIC Kokkos::kokkos)
+if(DEM_REAL STREQUAL "float")
+  target_compile_definitions(dem_kernels PUBLIC DEM_USE_FLOAT)
+endif()
+target_compile_options(dem_kernels PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra>)

@@ -1,0 +1,69 @@
+// The cohesive-frictional contact law of SPEC.md for one pair, as a device function.
+// The model's features are compile-time flags so that a stage that does not need
+// friction, cohesion, rotation or damping runs a kernel without that code.
+#pragma once
+#include "types.hpp"
+
+namespace dem {
+
+struct ContactParams {
+  real kn = 1000;    // normal stiffness
+  real kt = 1000;    // tangential stiffness
+  real mu = 0;       // Coulomb friction on the elastic normal force
+  real f0 = 0;       // cohesive force while a bond holds
+  real zeta = 0;     // viscous normal damping ratio
+};
+
+template <bool Friction, bool Cohesion, bool Rotation, bool Damping>
+struct Model {
+  static constexpr bool friction = Friction, cohesion = Cohesion, rotation = Rotation,
+                        damping = Damping;
+};
+
+// Kinematics of one pair seen from i: branch l = h ds from i to j, and relative
+// velocity of j's centre including the cell-rate term hdot ds.
+struct PairKinematics {
+  Vec2 l, ldot;
+  real wr;  // omega_i r_i + omega_j r_j (rotation part of the tangential slip rate)
+};
+
+struct PairForce {
+  Vec2 f;        // force on j (the force on i is -f)
+  real ft = 0;   // updated tangential spring
+  real fel = 0;  // elastic normal force kn delta
+  bool touching = false;
+  bool cohesive = false;
+};
+
+// r: sum of radii; meff: reduced mass; ft, cohesive: history at the start of the step.
+template <class M>
+KOKKOS_INLINE_FUNCTION PairForce contact_force(const ContactParams& c, const PairKinematics& k, real rsum,
+                                               real meff, real ft, bool cohesive, real dt) {
+  PairForce out;
+  const real d = norm(k.l);
+  const real delta = rsum - d;
+  if (delta < 0 || d == 0) return out;  // open: any bond is lost, the spring is reset
+  out.touching = true;
+  out.cohesive = M::cohesion && cohesive;
+  const Vec2 n = (real(1) / d) * k.l;
+  out.fel = c.kn * delta;
+  real fn = out.fel;
+  if (M::cohesion && cohesive) fn -= c.f0;
+  if (M::damping) fn -= real(2) * c.zeta * sqrt(c.kn * meff) * dot(k.ldot, n);
+  if (M::friction) {
+    const Vec2 t = perp(n);
+    real vt = dot(k.ldot, t);
+    if (M::rotation) vt -= k.wr;
+    real f = ft - c.kt * vt * dt;
+    const real limit = c.mu * out.fel;
+    if (f > limit) f = limit;
+    if (f < -limit) f = -limit;
+    out.ft = f;
+    out.f = fn * n + f * t;
+  } else {
+    out.f = fn * n;
+  }
+  return out;
+}
+
+}  // namespace dem

@@ -1,0 +1,99 @@
+#include "diagnostics.hpp"
+
+#include <vector>
+
+namespace dem {
+
+using Range = Kokkos::RangePolicy<ExecSpace>;
+
+namespace {
+// Overlap r_i + r_j - |l| of pair k.
+KOKKOS_INLINE_FUNCTION real pair_overlap(int k, const View1<int>& pi, const View1<int>& pj, const View2<real>& s,
+                                         const View1<real>& r, const Mat2& h) {
+  const int i = pi(k), j = pj(k);
+  const Vec2 l = h * min_image(Vec2{s(j, 0) - s(i, 0), s(j, 1) - s(i, 1)});
+  return r(i) + r(j) - norm(l);
+}
+}  // namespace
+
+Energies energies(const Particles& p, const NeighborList& nl, const Cell& cell, const ContactParams& c) {
+  Energies e;
+  const Mat2 h = cell.h;
+  auto v = p.v; auto m = p.mass; auto J = p.inertia; auto om = p.omega;
+  Kokkos::parallel_reduce("dem::kinetic_energy", Range(0, p.n), KOKKOS_LAMBDA(int i, real& kt, real& kr) {
+    const Vec2 vr = h * Vec2{v(i, 0), v(i, 1)};
+    kt += real(0.5) * m(i) * dot(vr, vr);
+    kr += real(0.5) * J(i) * om(i) * om(i);
+  }, e.kinetic_translation, e.kinetic_rotation);
+  auto pi = nl.pair_i; auto pj = nl.pair_j; auto s = p.s; auto r = p.radius; auto ft = nl.ft;
+  const real kn = c.kn, kt = c.kt;
+  Kokkos::parallel_reduce("dem::elastic_energy", Range(0, nl.n_pairs), KOKKOS_LAMBDA(int k, real& el) {
+    const real d = pair_overlap(k, pi, pj, s, r, h);
+    if (d >= 0) el += real(0.5) * kn * d * d + (kt > 0 ? ft(k) * ft(k) / (2 * kt) : real(0));
+  }, e.elastic);
+  return e;
+}
+
+real unbalanced_force(const Particles& p, const NeighborList& nl, const Cell& cell, const ContactParams& c) {
+  auto f = p.force;
+  real fsum = 0, fcsum = 0;
+  int nc = 0;
+  Kokkos::parallel_reduce("dem::resultant_sum", Range(0, p.n), KOKKOS_LAMBDA(int i, real& acc) {
+    acc += sqrt(f(i, 0) * f(i, 0) + f(i, 1) * f(i, 1));
+  }, fsum);
+  auto pi = nl.pair_i; auto pj = nl.pair_j; auto s = p.s; auto r = p.radius;
+  const Mat2 h = cell.h;
+  const real kn = c.kn;
+  Kokkos::parallel_reduce("dem::contact_force_sum", Range(0, nl.n_pairs), KOKKOS_LAMBDA(int k, real& acc, int& cnt) {
+    const real d = pair_overlap(k, pi, pj, s, r, h);
+    if (d >= 0) { acc += kn * d; cnt += 1; }
+  }, fcsum, nc);
+  if (nc == 0 || fcsum == 0) return 0;
+  return (fsum / p.n) / (fcsum / nc);
+}
+
+real max_relative_overlap(const Particles& p, const NeighborList& nl, const Cell& cell) {
+  auto pi = nl.pair_i; auto pj = nl.pair_j; auto s = p.s; auto r = p.radius;
+  const Mat2 h = cell.h;
+  real mx = 0;
+  Kokkos::parallel_reduce("dem::max_overlap", Range(0, nl.n_pairs), KOKKOS_LAMBDA(int k, real& acc) {
+    const real d = pair_overlap(k, pi, pj, s, r, h);
+    acc = dem::max(acc, d / dem::min(r(pi(k)), r(pj(k))));
+  }, Kokkos::Max<real>(mx));
+  return mx;
+}
+
+Coordination coordination(const Particles& p, const NeighborList& nl, int min_contacts) {
+  auto pi = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nl.pair_i);
+  auto pj = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nl.pair_j);
+  auto touch = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nl.touching);
+  std::vector<int> deg(p.n, 0);
+  std::vector<std::vector<int>> adj(p.n);
+  Coordination out;
+  for (int k = 0; k < nl.n_pairs; ++k)
+    if (touch(k)) {
+      ++deg[pi(k)]; ++deg[pj(k)];
+      adj[pi(k)].push_back(pj(k)); adj[pj(k)].push_back(pi(k));
+      ++out.contacts;
+    }
+  out.z = p.n ? real(2) * out.contacts / p.n : 0;
+  // Peel rattlers: removing one lowers its neighbours' counts, which may make them rattlers.
+  std::vector<char> removed(p.n, 0);
+  std::vector<int> stack;
+  for (int i = 0; i < p.n; ++i) if (deg[i] < min_contacts) { removed[i] = 1; stack.push_back(i); }
+  while (!stack.empty()) {
+    const int i = stack.back(); stack.pop_back();
+    for (int j : adj[i])
+      if (!removed[j] && --deg[j] < min_contacts) { removed[j] = 1; stack.push_back(j); }
+  }
+  for (char c : removed) out.rattlers += c;
+  // Recount contacts between kept particles (simple and exact).
+  int kept_links = 0;
+  for (int k = 0; k < nl.n_pairs; ++k)
+    if (touch(k) && !removed[pi(k)] && !removed[pj(k)]) ++kept_links;
+  const int kept = p.n - out.rattlers;
+  out.z_no_rattlers = kept > 0 ? real(2) * kept_links / kept : 0;
+  return out;
+}
+
+}  // namespace dem

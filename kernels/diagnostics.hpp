@@ -1,0 +1,34 @@
+// Whole-system reductions used by the drivers and the tests: energies, unbalanced
+// force, coordination with and without rattlers, overlap extremes.
+#pragma once
+#include "contact_law.hpp"
+#include "neighbor.hpp"
+
+namespace dem {
+
+struct Energies {
+  real kinetic_translation = 0;  // 1/2 m |h sdot|^2 (fluctuating velocity)
+  real kinetic_rotation = 0;     // 1/2 J omega^2
+  real elastic = 0;              // 1/2 kn delta^2 + ft^2 / (2 kt) over contacts
+  real total() const { return kinetic_translation + kinetic_rotation + elastic; }
+};
+
+Energies energies(const Particles& p, const NeighborList& nl, const Cell& cell, const ContactParams& c);
+
+// Mean |F_i| over particles divided by the mean elastic normal force over contacts.
+real unbalanced_force(const Particles& p, const NeighborList& nl, const Cell& cell, const ContactParams& c);
+
+// Largest overlap relative to the smaller radius of its pair.
+real max_relative_overlap(const Particles& p, const NeighborList& nl, const Cell& cell);
+
+struct Coordination {
+  int contacts = 0;
+  real z = 0;              // 2 Nc / N over all particles
+  real z_no_rattlers = 0;  // 2 Nc' / N' after recursive removal of rattlers
+  int rattlers = 0;
+};
+// Rattlers: fewer than min_contacts contacts (3 frictionless, 2 frictional in 2D),
+// removed recursively. Uses the touching flags of the last force evaluation.
+Coordination coordination(const Particles& p, const NeighborList& nl, int min_contacts);
+
+}  // namespace dem

@@ -1,0 +1,28 @@
+// Contact forces: one pass over the pairs (law, history update, contact stress), then a
+// gather per particle (force, torque, kinetic stress). No atomics: the result does not
+// depend on the thread count.
+#pragma once
+#include "cell.hpp"
+#include "contact_law.hpp"
+#include "neighbor.hpp"
+
+namespace dem {
+
+struct ModelFlags {
+  bool friction = true, cohesion = true, rotation = true, damping = true;
+};
+
+struct ForceResult {
+  Mat2 stress_contact;  // (1/A) sum f (x) l, compression positive
+  Mat2 stress_kinetic;  // (1/A) sum m v' (x) v', v' = h sdot
+  int contacts = 0;
+  int cohesive = 0;
+  int broken = 0;       // bonds lost in this evaluation
+  real fn_sum = 0;      // sum over contacts of |f_el|
+  Mat2 stress() const { return stress_contact + stress_kinetic; }
+};
+
+ForceResult compute_forces(const ModelFlags& flags, const ContactParams& c, Particles& p, NeighborList& nl,
+                           const Cell& cell, real dt);
+
+}  // namespace dem

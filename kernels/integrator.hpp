@@ -1,0 +1,41 @@
+// Time integration of particles and cell. Equation of motion in reduced space:
+// sddot = h^-1 F / m (the terms -h^-1 (hddot s + 2 hdot sdot) are dropped, as is usual
+// for quasi-static straining: particles follow the cell affinely).
+//
+// Gear 4-value predictor-corrector (SPEC coefficients 1/6, 5/6, 1, 1/3 on the scaled
+// derivatives), stored here unscaled: x, x', x'', x'''.
+// Velocity Verlet: kick-drift before the force evaluation, kick after it.
+#pragma once
+#include "cell.hpp"
+#include "particles.hpp"
+
+namespace dem {
+
+enum class Integrator { Gear, Verlet };
+
+// Before the force evaluation.
+void advance_particles(Integrator scheme, Particles& p, real dt, bool rotation);
+void advance_cell(Integrator scheme, Cell& cell, real dt);
+// After the force evaluation (p.force, p.torque and the measured stress are current).
+void complete_particles(Integrator scheme, Particles& p, const Cell& cell, real dt, bool rotation);
+void complete_cell(Integrator scheme, Cell& cell, const Mat2& stress, real dt);
+
+// Gear on one scalar with unscaled derivatives x0..x3.
+struct Gear {
+  static constexpr real c0 = real(1) / 6, c1 = real(5) / 6, c3 = real(1) / 3;
+  KOKKOS_INLINE_FUNCTION static void predict(real& x0, real& x1, real& x2, real x3, real dt) {
+    x0 += dt * (x1 + dt * (x2 / 2 + dt * x3 / 6));
+    x1 += dt * (x2 + dt * x3 / 2);
+    x2 += dt * x3;
+  }
+  // acc: the acceleration evaluated at the predicted state.
+  KOKKOS_INLINE_FUNCTION static void correct(real& x0, real& x1, real& x2, real& x3, real acc, real dt) {
+    const real d = acc - x2;             // dt^2/2 * d is the scaled correction
+    x0 += c0 * dt * dt / 2 * d;
+    x1 += c1 * dt / 2 * d;
+    x2 = acc;
+    x3 += 3 * c3 / dt * d;
+  }
+};
+
+}  // namespace dem

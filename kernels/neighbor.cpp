@@ -1,0 +1,142 @@
+#include "neighbor.hpp"
+
+#include <cmath>
+
+#include "scan.hpp"
+
+namespace dem {
+
+namespace {
+
+real max_radius(const Particles& p) {
+  real rmax = 0;
+  auto r = p.radius;
+  Kokkos::parallel_reduce("dem::max_radius", Kokkos::RangePolicy<ExecSpace>(0, p.n),
+                          KOKKOS_LAMBDA(int i, real& m) { m = dem::max(m, r(i)); },
+                          Kokkos::Max<real>(rmax));
+  return rmax;
+}
+
+// Visits every j > i within ri + rj + skin, in a deterministic order.
+template <class F>
+KOKKOS_INLINE_FUNCTION void for_each_candidate(int i, const View2<real>& s, const View1<real>& r,
+                                               const View1<int>& of, const View1<int>& boff,
+                                               const View1<int>& members, int nx, int ny,
+                                               const Mat2& h, real skin, F&& f) {
+  const int b = of(i), bx = b % nx, by = b / nx;
+  const int rx = nx >= 3 ? 1 : 0, ry = ny >= 3 ? 1 : 0;
+  const Vec2 si{s(i, 0), s(i, 1)};
+  for (int dy = -ry; dy <= ry; ++dy)
+    for (int dx = -rx; dx <= rx; ++dx) {
+      const int cb = (bx + dx + nx) % nx + nx * ((by + dy + ny) % ny);
+      for (int k = boff(cb); k < boff(cb + 1); ++k) {
+        const int j = members(k);
+        if (j <= i) continue;
+        const Vec2 l = h * min_image(Vec2{s(j, 0), s(j, 1)} - si);
+        const real rc = r(i) + r(j) + skin;
+        if (dot(l, l) < rc * rc) f(j);
+      }
+    }
+}
+
+}  // namespace
+
+void build_neighbors(NeighborList& nl, Particles& p, const Cell& cell, bool sort) {
+  const int n = p.n;
+  nl.r_max = max_radius(p);
+  bin_particles(p, cell, 2 * nl.r_max + nl.skin, nl.bins);
+
+  View1<int> perm("perm", n);  // new local index -> old local index
+  if (sort) {
+    Kokkos::deep_copy(perm, nl.bins.members);
+    p.permute(perm);
+    auto members = nl.bins.members; auto of = nl.bins.of; auto boff = nl.bins.offsets;
+    const int nb = nl.bins.nx * nl.bins.ny;
+    Kokkos::parallel_for("dem::bin_renumber", Kokkos::RangePolicy<ExecSpace>(0, nb), KOKKOS_LAMBDA(int b) {
+      for (int k = boff(b); k < boff(b + 1); ++k) { members(k) = k; of(k) = b; }
+    });
+  } else {
+    Kokkos::parallel_for("dem::perm_identity", Kokkos::RangePolicy<ExecSpace>(0, n),
+                         KOKKOS_LAMBDA(int i) { perm(i) = i; });
+  }
+
+  // Count, scan, fill.
+  auto s = p.s; auto r = p.radius; auto of = nl.bins.of; auto boff = nl.bins.offsets;
+  auto members = nl.bins.members;
+  const int nx = nl.bins.nx, ny = nl.bins.ny;
+  const Mat2 h = cell.h;
+  const real skin = nl.skin;
+  View1<int> counts("nl_counts", n);
+  Kokkos::parallel_for("dem::neighbor_count", Kokkos::RangePolicy<ExecSpace>(0, n), KOKKOS_LAMBDA(int i) {
+    int c = 0;
+    for_each_candidate(i, s, r, of, boff, members, nx, ny, h, skin, [&](int) { ++c; });
+    counts(i) = c;
+  });
+  View1<int> offsets("nl_offsets", n + 1);
+  const int np = exclusive_scan("dem::neighbor_scan", counts, offsets);
+  View1<int> pi("pair_i", np), pj("pair_j", np);
+  Kokkos::parallel_for("dem::neighbor_fill", Kokkos::RangePolicy<ExecSpace>(0, n), KOKKOS_LAMBDA(int i) {
+    int k = offsets(i);
+    for_each_candidate(i, s, r, of, boff, members, nx, ny, h, skin, [&](int j) {
+      pi(k) = i; pj(k) = j; ++k;
+    });
+  });
+
+  // History transfer: look the pair up in the old list, in either order.
+  View1<real> ft("ft", np);
+  View1<int> coh("cohesive", np);
+  if (nl.n_pairs > 0) {
+    auto ooff = nl.offsets; auto oj = nl.pair_j; auto oft = nl.ft; auto ocoh = nl.cohesive;
+    Kokkos::parallel_for("dem::history_transfer", Kokkos::RangePolicy<ExecSpace>(0, np), KOKKOS_LAMBDA(int k) {
+      const int a = perm(pi(k)), b = perm(pj(k));
+      for (int pass = 0; pass < 2; ++pass) {
+        const int owner = pass == 0 ? a : b, other = pass == 0 ? b : a;
+        for (int q = ooff(owner); q < ooff(owner + 1); ++q)
+          if (oj(q) == other) { ft(k) = oft(q); coh(k) = ocoh(q); return; }
+      }
+    });
+  }
+
+  // Transpose: pairs grouped by their second member.
+  Kokkos::deep_copy(counts, 0);
+  Kokkos::parallel_for("dem::neighbor_tcount", Kokkos::RangePolicy<ExecSpace>(0, np),
+                       KOKKOS_LAMBDA(int k) { Kokkos::atomic_fetch_add(&counts(pj(k)), 1); });
+  View1<int> toff("nl_toffsets", n + 1);
+  exclusive_scan("dem::neighbor_tscan", counts, toff);
+  Kokkos::deep_copy(counts, 0);
+  View1<int> tp("t_pairs", np);
+  Kokkos::parallel_for("dem::neighbor_tfill", Kokkos::RangePolicy<ExecSpace>(0, np), KOKKOS_LAMBDA(int k) {
+    const int j = pj(k);
+    tp(toff(j) + Kokkos::atomic_fetch_add(&counts(j), 1)) = k;
+  });
+  sort_rows("dem::neighbor_tsort", toff, tp);
+
+  nl.n_pairs = np;
+  nl.offsets = offsets; nl.pair_i = pi; nl.pair_j = pj;
+  nl.t_offsets = toff; nl.t_pairs = tp;
+  nl.ft = ft; nl.cohesive = coh;
+  nl.touching = View1<int>("touching", np);
+  nl.fij = View2<real>("fij", np);
+  nl.h_ref = cell.h;
+  Kokkos::deep_copy(p.s_ref, p.s);
+  ++nl.builds;
+}
+
+bool needs_rebuild(const NeighborList& nl, const Particles& p, const Cell& cell) {
+  if (nl.builds == 0) return true;
+  const Mat2 h = cell.h;
+  auto s = p.s; auto sr = p.s_ref;
+  real d2max = 0;
+  Kokkos::parallel_reduce("dem::max_displacement", Kokkos::RangePolicy<ExecSpace>(0, p.n),
+                          KOKKOS_LAMBDA(int i, real& m) {
+                            const Vec2 d = h * min_image(Vec2{s(i, 0) - sr(i, 0), s(i, 1) - sr(i, 1)});
+                            m = dem::max(m, dot(d, d));
+                          },
+                          Kokkos::Max<real>(d2max));
+  // Distances scale by at most (1 + eps) with eps the norm of (h - h_ref) h_ref^-1.
+  const Mat2 e = (cell.h - nl.h_ref) * nl.h_ref.inverse();
+  const real eps = std::sqrt(e.xx * e.xx + e.xy * e.xy + e.yx * e.yx + e.yy * e.yy);
+  return 2 * std::sqrt(d2max) + eps * (2 * nl.r_max + nl.skin) > nl.skin;
+}
+
+}  // namespace dem

@@ -1,0 +1,37 @@
+// Verlet half list (each pair once, i < j by local index) in CSR form, its transpose
+// for the per-particle gather, and the per-pair contact history (tangential spring,
+// cohesive flag). History is carried over a rebuild, and over a re-sort of the
+// particles, by matching pairs of global ids.
+#pragma once
+#include "binning.hpp"
+
+namespace dem {
+
+struct NeighborList {
+  real skin = 0;
+  int n_pairs = 0;
+  View1<int> offsets;     // n+1: pairs of particle i as first member
+  View1<int> pair_i, pair_j;
+  View1<int> t_offsets;   // n+1: pairs of particle j as second member
+  View1<int> t_pairs;
+  // Per-pair state.
+  View1<real> ft;         // tangential spring force (on j, along t = perp(n)); invariant under i<->j
+  View1<int> cohesive;    // 1 while the bond holds
+  View1<int> touching;    // 1 if in contact at the last force evaluation
+  View2<real> fij;        // force on j from i (real space)
+  // Rebuild reference.
+  Mat2 h_ref;
+  real r_max = 0;
+  Bins bins;
+  int builds = 0;
+};
+
+// (Re)builds the list. With sort, particles are first reordered by bin (locality);
+// history follows the pairs through the reordering via global ids.
+void build_neighbors(NeighborList& nl, Particles& p, const Cell& cell, bool sort);
+
+// True when some pair not in the list could now be within contact range: particle
+// displacements since the build plus the cell's deformation have used up the skin.
+bool needs_rebuild(const NeighborList& nl, const Particles& p, const Cell& cell);
+
+}  // namespace dem

@@ -1,0 +1,29 @@
+// Structure-of-arrays particle state. Positions live in reduced coordinates s (r = h s);
+// velocities and Gear derivatives are stored as reduced-space time derivatives.
+#pragma once
+#include "types.hpp"
+
+namespace dem {
+
+struct Particles {
+  int n = 0;
+  View2<real> s, v, a, b;        // reduced position and its 1st..3rd time derivatives
+  View2<real> s_ref;             // reduced position at the last neighbour rebuild
+  View2<int> image;              // periodic image count: unwrapped s = s + image
+  View1<real> theta, omega, alpha, alpha3;  // rotation and its derivatives
+  View1<real> radius, mass, inertia;
+  View2<real> force;             // real-space force
+  View1<real> torque;
+  View1<int> gid;                // global id, stable across re-sorting
+
+  Particles() = default;
+  explicit Particles(int n_);
+
+  // Reorders every per-particle array: new index k takes old index perm(k).
+  void permute(const View1<int>& perm);
+};
+
+// Disk of radius r in 2D: m = rho pi r^2, J = m r^2 / 2 (SPEC).
+void set_disk_masses(Particles& p, real rho);
+
+}  // namespace dem

@@ -1,0 +1,60 @@
+#include "simulation.hpp"
+
+#include <cmath>
+
+namespace dem {
+
+using Range = Kokkos::RangePolicy<ExecSpace>;
+
+void Simulation::evaluate_forces(real dt_history) {
+  if (needs_rebuild(nl, p, cell))
+    build_neighbors(nl, p, cell, sort_every > 0 && nl.builds % sort_every == 0);
+  last = compute_forces(model, contact, p, nl, cell, dt_history);
+  bonds_broken += last.broken;
+}
+
+void Simulation::initialize() {
+  nl.builds = 0;
+  evaluate_forces(0);
+  const Mat2 hi = cell.h.inverse();
+  auto a = p.a; auto f = p.force; auto m = p.mass; auto al = p.alpha; auto tq = p.torque; auto J = p.inertia;
+  const bool rot = rotates();
+  Kokkos::parallel_for("dem::initial_acceleration", Range(0, p.n), KOKKOS_LAMBDA(int i) {
+    const Vec2 acc = (real(1) / m(i)) * (hi * Vec2{f(i, 0), f(i, 1)});
+    a(i, 0) = acc.x; a(i, 1) = acc.y;
+    al(i) = rot ? tq(i) / J(i) : real(0);
+  });
+  cell.apply_rates();
+  cell.hdd = cell.acceleration(last.stress());
+}
+
+void Simulation::step() {
+  advance_particles(scheme, p, dt, rotates());
+  advance_cell(scheme, cell, dt);
+  evaluate_forces(dt);
+  complete_particles(scheme, p, cell, dt, rotates());
+  complete_cell(scheme, cell, last.stress(), dt);
+  ++steps;
+  time += dt;
+}
+
+int Simulation::make_contacts_cohesive() {
+  auto coh = nl.cohesive; auto touching = nl.touching;
+  int n = 0;
+  Kokkos::parallel_reduce("dem::make_cohesive", Range(0, nl.n_pairs), KOKKOS_LAMBDA(int k, int& c) {
+    coh(k) = touching(k);
+    c += touching(k);
+  }, n);
+  return n;
+}
+
+real Simulation::contact_time() const {
+  real mmin = 0;
+  auto m = p.mass;
+  Kokkos::parallel_reduce("dem::min_mass", Range(0, p.n), KOKKOS_LAMBDA(int i, real& acc) {
+    acc = dem::min(acc, m(i));
+  }, Kokkos::Min<real>(mmin));
+  return real(M_PI) * std::sqrt(mmin / 2 / contact.kn);
+}
+
+}  // namespace dem

@@ -1,0 +1,41 @@
+// One periodic DEM system: particles, cell, neighbour list, contact model and the
+// time-step loop (predict, rebuild if needed, forces, correct).
+#pragma once
+#include "diagnostics.hpp"
+#include "force.hpp"
+#include "integrator.hpp"
+
+namespace dem {
+
+class Simulation {
+ public:
+  Particles p;
+  Cell cell;
+  NeighborList nl;
+  ContactParams contact;
+  ModelFlags model;
+  Integrator scheme = Integrator::Gear;
+  real dt = 0;
+  int sort_every = 0;   // re-sort particles by bin every k-th rebuild (0: never)
+  long steps = 0;
+  real time = 0;
+  long bonds_broken = 0;
+  ForceResult last;     // from the latest force evaluation
+
+  // Builds the neighbour list and evaluates forces so that accelerations are
+  // consistent with the state before the first step.
+  void initialize();
+  void step();
+  void run(long n) { for (long k = 0; k < n; ++k) step(); }
+
+  // Every pair in contact becomes cohesive (start of biaxial loading).
+  int make_contacts_cohesive();
+  // Smallest binary contact period pi sqrt(m_eff,min / kn).
+  real contact_time() const;
+  bool rotates() const { return model.rotation && model.friction; }
+
+ private:
+  void evaluate_forces(real dt_history);
+};
+
+}  // namespace dem

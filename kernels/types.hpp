@@ -1,0 +1,76 @@
+// Scalar type, 2-vectors and 2x2 matrices used on host and device.
+#pragma once
+#include "compat.hpp"
+
+namespace dem {
+
+#ifdef DEM_USE_FLOAT
+using real = float;
+#else
+using real = double;
+#endif
+
+using ExecSpace = Kokkos::DefaultExecutionSpace;
+using MemSpace = ExecSpace::memory_space;
+
+template <class T> using View1 = Kokkos::View<T*, MemSpace>;
+template <class T> using View2 = Kokkos::View<T* [2], MemSpace>;
+
+struct Vec2 {
+  real x = 0, y = 0;
+};
+KOKKOS_INLINE_FUNCTION Vec2 operator+(Vec2 a, Vec2 b) { return {a.x + b.x, a.y + b.y}; }
+KOKKOS_INLINE_FUNCTION Vec2 operator-(Vec2 a, Vec2 b) { return {a.x - b.x, a.y - b.y}; }
+KOKKOS_INLINE_FUNCTION Vec2 operator*(real c, Vec2 a) { return {c * a.x, c * a.y}; }
+KOKKOS_INLINE_FUNCTION real dot(Vec2 a, Vec2 b) { return a.x * b.x + a.y * b.y; }
+KOKKOS_INLINE_FUNCTION real norm(Vec2 a) { return sqrt(dot(a, a)); }
+// Counter-clockwise quarter turn: the contact tangent is t = perp(n).
+KOKKOS_INLINE_FUNCTION Vec2 perp(Vec2 a) { return {-a.y, a.x}; }
+
+// Row-major 2x2: m(r,c) with xy = row 0, column 1. Columns of the cell matrix are the
+// cell vectors u, v.
+struct Mat2 {
+  real xx = 0, xy = 0, yx = 0, yy = 0;
+  KOKKOS_INLINE_FUNCTION real det() const { return xx * yy - xy * yx; }
+  KOKKOS_INLINE_FUNCTION Mat2 inverse() const {
+    const real id = real(1) / det();
+    return {yy * id, -xy * id, -yx * id, xx * id};
+  }
+  KOKKOS_INLINE_FUNCTION Mat2 transpose() const { return {xx, yx, xy, yy}; }
+};
+KOKKOS_INLINE_FUNCTION Vec2 operator*(const Mat2& m, Vec2 a) {
+  return {m.xx * a.x + m.xy * a.y, m.yx * a.x + m.yy * a.y};
+}
+KOKKOS_INLINE_FUNCTION Mat2 operator*(const Mat2& a, const Mat2& b) {
+  return {a.xx * b.xx + a.xy * b.yx, a.xx * b.xy + a.xy * b.yy,
+          a.yx * b.xx + a.yy * b.yx, a.yx * b.xy + a.yy * b.yy};
+}
+KOKKOS_INLINE_FUNCTION Mat2 operator+(const Mat2& a, const Mat2& b) {
+  return {a.xx + b.xx, a.xy + b.xy, a.yx + b.yx, a.yy + b.yy};
+}
+KOKKOS_INLINE_FUNCTION Mat2 operator-(const Mat2& a, const Mat2& b) {
+  return {a.xx - b.xx, a.xy - b.xy, a.yx - b.yx, a.yy - b.yy};
+}
+KOKKOS_INLINE_FUNCTION Mat2 operator*(real c, const Mat2& a) {
+  return {c * a.xx, c * a.xy, c * a.yx, c * a.yy};
+}
+
+// Minimum image in reduced coordinates (SPEC: ds = s_j - s_i - round(s_j - s_i)).
+KOKKOS_INLINE_FUNCTION Vec2 min_image(Vec2 ds) {
+  return {ds.x - nearest(ds.x), ds.y - nearest(ds.y)};
+}
+
+// Reduction value type for symmetric/general 2x2 sums (Kokkos needs +=, and volatile
+// overloads for 3.4).
+struct Sum2x2 {
+  real m[4] = {0, 0, 0, 0};
+  KOKKOS_INLINE_FUNCTION Sum2x2& operator+=(const Sum2x2& o) {
+    for (int k = 0; k < 4; ++k) m[k] += o.m[k];
+    return *this;
+  }
+  KOKKOS_INLINE_FUNCTION void operator+=(const volatile Sum2x2& o) volatile {
+    for (int k = 0; k < 4; ++k) m[k] += o.m[k];
+  }
+};
+
+}  // namespace dem
