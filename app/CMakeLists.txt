@@ -1,1 +1,10 @@
-
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+add_library(dem_app STATIC scene.cpp files.cpp state.cpp run.cpp)
+target_include_directories(dem_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(dem_app PUBLIC dem_kernels tomlplusplus::tomlplusplus fmt::fmt)
+add_executable(dem_biaxial main.cpp)
+set_target_properties(dem_biaxial PROPERTIES OUTPUT_NAME dem-biaxial)
+target_compile_definitions(dem_biaxial PRIVATE DEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(dem_biaxial PRIVATE dem_app CLI11::CLI11)

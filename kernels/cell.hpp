@@ -16,6 +16,7 @@ struct Cell {
   Mat2 sigma_ext;                    // target stress of stress-controlled components
   real mass = 1;                     // m_h
   real damping = 0;                  // eta, viscous cell damping
+  real max_strain_rate = 0;          // if > 0: |hdot| <= max_strain_rate |h_diag| (loose samples)
 
   real area() const { return h.det(); }
   bool stress_controlled(int k) const { return mode[k] == Control::Stress; }

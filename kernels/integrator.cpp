@@ -1,5 +1,7 @@
 #include "integrator.hpp"
 
+#include <cmath>
+
 namespace dem {
 
 using Range = Kokkos::RangePolicy<ExecSpace>;
@@ -74,6 +76,10 @@ void complete_cell(Integrator scheme, Cell& c, const Mat2& stress, real dt) {
     } else {
       x2 = comp(acc, k);
       x1 += dt / 2 * x2;
+    }
+    if (c.max_strain_rate > 0) {
+      const real lim = c.max_strain_rate * std::abs(k % 2 == 0 ? c.h.xx : c.h.yy);
+      x1 = dem::max(-lim, dem::min(lim, x1));
     }
   }
 }

@@ -1,0 +1,408 @@
+#include "run.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "files.hpp"
+#include "simulation.hpp"
+#include "state.hpp"
+
+namespace app {
+
+using dem::Control;
+using dem::Mat2;
+using dem::real;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+struct Row {
+  std::string stage;
+  long step;
+  double time, eps11, eps22, epsv, s11, s22, s12, q, e, z, z_nr;
+  int contacts, cohesive;
+  long broken;
+  double ke;
+};
+
+const char* kHeader =
+    "# strains: engineering, from the strain reference (start of biaxial loading; initial cell before), "
+    "compression positive; stresses in units of sigma0, compression positive\n"
+    "stage,step,time,eps11,eps22,epsv,s11,s22,s12,q_over_s0,e,z,z_no_rattlers,n_contacts,n_cohesive,n_broken,ke\n";
+
+class Runner {
+ public:
+  Runner(const Scene& sc, const RunOptions& opt) : sc_(sc), opt_(opt), start_(Clock::now()) {
+    tty_ = isatty(STDERR_FILENO);
+  }
+
+  int run() {
+    // Everything that can fail on bad input happens before the output folder is touched.
+    if (!sc_.from_state.empty()) read_state(sc_.from_state, sim_, frame_);
+    else generate();
+    configure_numerics();
+    ensure_writable_dir(opt_.outdir);
+    ensure_writable_dir(opt_.outdir + "/state");
+    frame_.h_ref = frame_.s0.empty() ? sim_.cell.h : frame_.h_ref;
+    if (sc_.from_state.empty() && sc_.shake) shake();
+    if (sc_.from_state.empty() && sc_.compress) compress();
+    if (sc_.biaxial) biaxial();
+    finish();
+    return 0;
+  }
+
+ private:
+  // --- setup -----------------------------------------------------------------
+  void generate() {
+    const int n = sc_.n;
+    const double rmin = 1.0 / (1.0 + sc_.r_ratio), rmax = sc_.r_ratio / (1.0 + sc_.r_ratio);
+    const int nx = int(std::ceil(std::sqrt(double(n)))), ny = (n + nx - 1) / nx;
+    std::mt19937_64 rng(uint64_t(sc_.seed));
+    std::uniform_real_distribution<double> U(0, 1);
+    std::vector<double> r(static_cast<size_t>(n));
+    double dsum = 0;
+    for (auto& x : r) { x = rmin + (rmax - rmin) * U(rng); dsum += 2 * x; }
+    const double scale = n / dsum;  // sample mean diameter exactly 1
+    for (auto& x : r) x *= scale;
+    const double pitch = sc_.grid_spacing * 2 * rmax * scale;
+    sim_.p = dem::Particles(n);
+    auto s = Kokkos::create_mirror_view(sim_.p.s);
+    auto rad = Kokkos::create_mirror_view(sim_.p.radius);
+    for (int i = 0; i < n; ++i) {
+      s(i, 0) = real((i % nx + 0.5) / nx);
+      s(i, 1) = real((i / nx + 0.5) / ny);
+      rad(i) = real(r[size_t(i)]);
+    }
+    Kokkos::deep_copy(sim_.p.s, s);
+    Kokkos::deep_copy(sim_.p.radius, rad);
+    dem::set_disk_masses(sim_.p, 1);
+    sim_.cell.h = {real(nx * pitch), 0, 0, real(ny * pitch)};
+    // The compressed cell must stay wider than two neighbour cutoffs.
+    double as = 0;
+    for (double x : r) as += M_PI * x * x;
+    const double side = std::sqrt(as / 0.9) * std::min(nx, ny) / std::max(nx, ny);
+    if (side < 2 * (2 * rmax * scale + sc_.skin))
+      throw SceneError(sc_.file + ": [sample] n: " + std::to_string(n) +
+                       " particles make a cell smaller than two particle diameters plus skin once compressed");
+  }
+
+  void configure_numerics() {
+    sim_.contact.kn = real(sc_.kappa * sc_.sigma0);
+    sim_.contact.kt = real(sim_.contact.kn / sc_.kn_over_kt);
+    sim_.scheme = sc_.integrator == "verlet" ? dem::Integrator::Verlet : dem::Integrator::Gear;
+    sim_.nl.skin = real(sc_.skin);
+    sim_.sort_every = sc_.sort_every;
+    sim_.dt = real(sc_.dt_fraction) * sim_.contact_time();
+    double m = 0;
+    auto mass = sim_.p.mass;
+    Kokkos::parallel_reduce("dem::total_mass", Kokkos::RangePolicy<dem::ExecSpace>(0, sim_.p.n),
+                            KOKKOS_LAMBDA(int i, double& acc) { acc += mass(i); }, m);
+    total_mass_ = m;
+    double as = 0;
+    auto rad = sim_.p.radius;
+    Kokkos::parallel_reduce("dem::solid_area", Kokkos::RangePolicy<dem::ExecSpace>(0, sim_.p.n),
+                            KOKKOS_LAMBDA(int i, double& acc) { acc += M_PI * rad(i) * rad(i); }, as);
+    solid_area_ = as;
+  }
+
+  // Both diagonal components stress-controlled at sigma0 (mass and damping of the
+  // cell mode from the scene), off-diagonal fixed.
+  void stress_control_cell(bool axial_stress, double mass_ratio, double damping_ratio) {
+    auto& c = sim_.cell;
+    c.mode[0] = axial_stress ? Control::Stress : Control::Strain;
+    c.mode[1] = c.mode[2] = Control::Strain;
+    c.mode[3] = Control::Stress;
+    c.rate = Mat2{};
+    c.sigma_ext = {real(sc_.sigma0), 0, 0, real(sc_.sigma0)};
+    c.mass = real(mass_ratio * total_mass_);
+    // Critical damping of the cell mode for a packing of stiffness about kn.
+    c.damping = real(damping_ratio * 2 * std::sqrt(double(c.mass) * sim_.contact.kn));
+  }
+
+  // --- stages ----------------------------------------------------------------
+  void shake() {
+    stage_ = "shake";
+    sim_.model = {false, false, false, false};
+    sim_.contact.mu = 0; sim_.contact.f0 = 0; sim_.contact.zeta = 0;
+    std::mt19937_64 rng(uint64_t(sc_.seed) + 1);
+    std::normal_distribution<double> G(0, 1);
+    const int n = sim_.p.n;
+    std::vector<double> vel(size_t(2 * n));
+    double mx = 0, my = 0, msum = 0;
+    auto m = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim_.p.mass);
+    for (int i = 0; i < n; ++i) {
+      vel[2 * i] = G(rng); vel[2 * i + 1] = G(rng);
+      mx += m(i) * vel[2 * i]; my += m(i) * vel[2 * i + 1]; msum += m(i);
+    }
+    double v2 = 0;
+    for (int i = 0; i < n; ++i) {
+      vel[2 * i] -= mx / msum; vel[2 * i + 1] -= my / msum;
+      v2 += vel[2 * i] * vel[2 * i] + vel[2 * i + 1] * vel[2 * i + 1];
+    }
+    const double f = sc_.shake_velocity / std::sqrt(v2 / n);
+    const Mat2 hi = sim_.cell.h.inverse();
+    auto v = Kokkos::create_mirror_view(sim_.p.v);
+    for (int i = 0; i < n; ++i) {
+      const dem::Vec2 sv = hi * dem::Vec2{real(f * vel[2 * i]), real(f * vel[2 * i + 1])};
+      v(i, 0) = sv.x; v(i, 1) = sv.y;
+    }
+    Kokkos::deep_copy(sim_.p.v, v);
+    sim_.cell.mode[0] = sim_.cell.mode[1] = sim_.cell.mode[2] = sim_.cell.mode[3] = Control::Strain;
+    sim_.cell.rate = Mat2{};
+    sim_.initialize();
+    const long steps = long(std::ceil(sc_.shake_time / sim_.dt));
+    const long every = std::max(1L, steps / 20);
+    for (long k = 0; k < steps; ++k) {
+      sim_.step();
+      if ((k + 1) % every == 0) record();
+      progress(fmt::format("t {:.1f} / {:.1f}", double(k + 1) * sim_.dt, sc_.shake_time), double(k + 1) / steps);
+    }
+  }
+
+  // Runs until stress, kinetic energy and unbalanced force meet the scene's criteria.
+  void settle(const std::string& name) {
+    stage_ = name;
+    const double t0 = double(sim_.time);
+    const long check = 200;
+    long k = 0;
+    for (;;) {
+      sim_.step();
+      ++k;
+      if (k % check) continue;
+      const Mat2 st = sim_.last.stress();
+      const double ds = std::max(std::abs(st.xx / sc_.sigma0 - 1), std::abs(st.yy / sc_.sigma0 - 1));
+      const auto en = dem::energies(sim_.p, sim_.nl, sim_.cell, sim_.contact);
+      const double ke = double(en.kinetic_translation + en.kinetic_rotation);
+      const double ker = en.elastic > 0 ? ke / double(en.elastic) : 1;
+      const double unb = double(dem::unbalanced_force(sim_.p, sim_.nl, sim_.cell, sim_.contact));
+      if (k % (check * 10) == 0) record();
+      progress(fmt::format("|S/s0-1| {:.1e} ke/el {:.1e} unb {:.1e}", ds, ker, unb),
+               -1);
+      if (ds < sc_.stress_tolerance && ker < sc_.ke_ratio && unb < sc_.unbalanced) break;
+      if (double(sim_.time) - t0 > sc_.max_time) {
+        log(fmt::format("{}: equilibrium criteria not met after time {} (|S/s0-1| {:.2e}, ke/el {:.2e}, unb {:.2e}); "
+                        "continuing", name, sc_.max_time, ds, ker, unb));
+        break;
+      }
+    }
+    record();
+  }
+
+  void compress() {
+    sim_.model = {false, false, false, true};
+    sim_.contact.mu = 0; sim_.contact.f0 = 0; sim_.contact.zeta = real(sc_.zeta);
+    stress_control_cell(true, sc_.cell_mass, sc_.cell_damping);
+    sim_.cell.max_strain_rate = real(sc_.max_strain_rate);
+    sim_.initialize();
+    settle("compress");
+    sim_.cell.max_strain_rate = 0;
+  }
+
+  void biaxial() {
+    sim_.model = {true, sc_.cohesion > 0, true, sc_.zeta > 0};
+    sim_.contact.mu = real(sc_.mu);
+    sim_.contact.f0 = real(sc_.cohesion * sc_.sigma0);  // <d> = 1
+    sim_.contact.zeta = real(sc_.zeta);
+    const bool resumed_loading = frame_.stage == "biaxial";
+    if (!resumed_loading) {
+      stress_control_cell(true, sc_.cell_mass, sc_.cell_damping);
+      sim_.initialize();
+      if (sc_.cohesion > 0) sim_.make_contacts_cohesive();
+      if (sc_.reequilibrate) settle("settle");
+      iso_ = measure();
+      set_strain_reference();
+      frame_.stage = "biaxial";
+      write_state(opt_.outdir + "/state", "iso", sim_, frame_);
+    } else {
+      sim_.initialize();
+    }
+    stage_ = "biaxial";
+    stress_control_cell(false, sc_.biaxial_cell_mass, sc_.biaxial_cell_damping);
+    sim_.cell.rate.xx = real(-sc_.inertial_number * frame_.h_ref.xx);  // I = epsdot <d> sqrt(rho/sigma0)
+    sim_.cell.apply_rates();
+    std::vector<double> snaps = sc_.snapshots;
+    std::sort(snaps.begin(), snaps.end());
+    size_t next_snap = 0;
+    double next_out = 0;
+    while (next_snap < snaps.size() && snaps[next_snap] <= eps11() + 1e-12) ++next_snap;
+    const double e_end = sc_.final_strain;
+    for (;;) {
+      sim_.step();
+      const double e = eps11();
+      if (e >= next_out - 1e-12 || e >= e_end) {
+        const Row& row = record();
+        next_out = e + sc_.output_strain;
+        lateral_err_max_ = std::max(lateral_err_max_, std::abs(row.s22 - 1));
+        if (row.q > peak_q_) {
+          peak_q_ = row.q; peak_eps_ = row.eps11;
+          write_state(opt_.outdir + "/state", "peak", sim_, frame_);
+        }
+      }
+      if (next_snap < snaps.size() && e >= snaps[next_snap] - 1e-12) {
+        write_state(opt_.outdir + "/state", fmt::format("eps{:05.2f}", 100 * snaps[next_snap]), sim_, frame_);
+        ++next_snap;
+      }
+      progress(fmt::format("eps11 {:.2f}% / {:.2f}%", 100 * e, 100 * e_end), e / e_end);
+      if (e >= e_end) break;
+    }
+    write_state(opt_.outdir + "/state", "final", sim_, frame_);
+  }
+
+  void set_strain_reference() {
+    frame_.h_ref = sim_.cell.h;
+    auto s = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim_.p.s);
+    auto img = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim_.p.image);
+    auto gid = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim_.p.gid);
+    frame_.s0.assign(size_t(2 * sim_.p.n), 0);
+    for (int i = 0; i < sim_.p.n; ++i) {
+      frame_.s0[2 * gid(i)] = s(i, 0) + img(i, 0);
+      frame_.s0[2 * gid(i) + 1] = s(i, 1) + img(i, 1);
+    }
+  }
+
+  // --- measurement and output --------------------------------------------------
+  double eps11() const { return 1 - double(sim_.cell.h.xx / frame_.h_ref.xx); }
+
+  Row measure() {
+    Row r;
+    r.stage = stage_;
+    r.step = sim_.steps;
+    r.time = double(sim_.time);
+    r.eps11 = eps11();
+    r.eps22 = 1 - double(sim_.cell.h.yy / frame_.h_ref.yy);
+    r.epsv = r.eps11 + r.eps22;
+    const Mat2 st = sim_.last.stress();
+    r.s11 = st.xx / sc_.sigma0; r.s22 = st.yy / sc_.sigma0;
+    r.s12 = 0.5 * (st.xy + st.yx) / sc_.sigma0;
+    r.q = r.s11 - r.s22;
+    r.e = double(sim_.cell.area()) / solid_area_ - 1;
+    const auto co = dem::coordination(sim_.p, sim_.nl, sim_.model.friction && sim_.contact.mu > 0 ? 2 : 3);
+    r.z = double(co.z); r.z_nr = double(co.z_no_rattlers);
+    r.contacts = co.contacts;
+    r.cohesive = sim_.last.cohesive;
+    r.broken = sim_.bonds_broken;
+    const auto en = dem::energies(sim_.p, sim_.nl, sim_.cell, sim_.contact);
+    r.ke = double(en.kinetic_translation + en.kinetic_rotation);
+    return r;
+  }
+
+  const Row& record() {
+    rows_.push_back(measure());
+    const Row& r = rows_.back();
+    csv_ += fmt::format("{},{},{:.10g},{:.8g},{:.8g},{:.8g},{:.8g},{:.8g},{:.8g},{:.8g},{:.8g},{:.6g},{:.6g},{},{},{},{:.6g}\n",
+                        r.stage, r.step, r.time, r.eps11, r.eps22, r.epsv, r.s11, r.s22, r.s12, r.q, r.e, r.z,
+                        r.z_nr, r.contacts, r.cohesive, r.broken, r.ke);
+    write_atomic(opt_.outdir + "/timeseries.csv", kHeader + csv_);
+    return r;
+  }
+
+  void log(const std::string& msg) {
+    if (tty_) std::fprintf(stderr, "\r\033[K");
+    std::fprintf(stderr, "%s\n", msg.c_str());
+  }
+
+  // A line redrawn on a terminal; a log line every progress_seconds otherwise.
+  void progress(const std::string& what, double fraction) {
+    const auto now = Clock::now();
+    const double period = tty_ ? 0.5 : sc_.progress_seconds;
+    if (std::chrono::duration<double>(now - last_progress_).count() < period) return;
+    const double wall = std::chrono::duration<double>(now - start_).count();
+    const double rate = double(sim_.steps - progress_steps_) * sim_.p.n /
+                        std::max(1e-9, std::chrono::duration<double>(now - last_progress_).count());
+    last_progress_ = now;
+    progress_steps_ = sim_.steps;
+    std::string eta = "";
+    if (fraction > 0) {
+      if (stage_ != eta_stage_) { eta_stage_ = stage_; eta_t0_ = wall; eta_f0_ = fraction; }
+      const double df = fraction - eta_f0_;
+      if (df > 1e-6) eta = fmt::format(" ETA {:.0f}s", (wall - eta_t0_) / df * (1 - fraction));
+    }
+    const std::string line = fmt::format("[{}] {}  {:.2e} particle-steps/s  wall {:.0f}s{}", stage_, what, rate, wall, eta);
+    if (tty_) std::fprintf(stderr, "\r\033[K%s", line.c_str());
+    else std::fprintf(stderr, "%s\n", line.c_str());
+    std::fflush(stderr);
+  }
+
+  void finish() {
+    if (tty_) std::fprintf(stderr, "\r\033[K");
+    const double wall = std::chrono::duration<double>(Clock::now() - start_).count();
+    toml::table sum;
+    sum.insert("particles", sim_.p.n);
+    sum.insert("iso", toml::table{{"e", iso_.e}, {"z", iso_.z}, {"z_no_rattlers", iso_.z_nr},
+                                  {"s11", iso_.s11}, {"s22", iso_.s22}});
+    // Residual: mean q over the last quarter of the strain range.
+    std::vector<const Row*> bx;
+    for (const auto& r : rows_) if (r.stage == "biaxial") bx.push_back(&r);
+    if (!bx.empty()) {
+      const double e_end = bx.back()->eps11, e_q = 0.75 * e_end;
+      double qs = 0; int nq = 0;
+      for (auto* r : bx) if (r->eps11 >= e_q) { qs += r->q; ++nq; }
+      const double qres = nq ? qs / nq : 0;
+      // Onset: first strain after the peak where q is within 10 % of the drop to the residual.
+      double onset = e_end;
+      for (auto it = bx.rbegin(); it != bx.rend(); ++it) {
+        if ((*it)->eps11 < peak_eps_) break;
+        if ((*it)->q - qres > 0.1 * (peak_q_ - qres)) break;
+        onset = (*it)->eps11;
+      }
+      sum.insert("peak", toml::table{{"eps11", peak_eps_}, {"q_over_s0", peak_q_}});
+      sum.insert("residual", toml::table{{"q_over_s0", qres}, {"onset_eps11", onset}});
+      const Row& f = *bx.back();
+      sum.insert("final", toml::table{{"eps11", f.eps11}, {"eps22", f.eps22}, {"epsv", f.epsv}, {"e", f.e},
+                                      {"z", f.z}, {"z_no_rattlers", f.z_nr}, {"q_over_s0", f.q},
+                                      {"n_cohesive", f.cohesive}, {"n_broken", f.broken}});
+      sum.insert("control", toml::table{{"lateral_stress_error_max", lateral_err_max_}});
+    }
+    sum.insert("wall_seconds", wall);
+    sum.insert("steps", int64_t(sim_.steps));
+    sum.insert("dt", double(sim_.dt));
+    sum.insert("particle_steps_per_second", wall > 0 ? double(sim_.steps) * sim_.p.n / wall : 0.0);
+    sum.insert("backend", std::string(dem::ExecSpace::name()));
+    sum.insert("threads", dem::ExecSpace().concurrency());
+    sum.insert("real", sizeof(real) == 8 ? "double" : "float");
+    sum.insert("scene", sc_.raw);
+    sum.insert("scene_file", sc_.file);
+    std::ostringstream os;
+    os << toml::json_formatter(sum) << "\n";
+    write_atomic(opt_.outdir + "/summary.json", os.str());
+    log(fmt::format("done: {} steps, {:.1f} s wall, {:.3g} particle-steps/s; results in {}", sim_.steps, wall,
+                    double(sim_.steps) * sim_.p.n / wall, opt_.outdir));
+    if (opt_.figures && !opt_.figure_script.empty()) {
+      const std::string cmd = "python3 '" + opt_.figure_script + "' '" + opt_.outdir + "'";
+      if (std::system(cmd.c_str()) != 0) log("warning: figure generation failed (" + cmd + ")");
+    }
+  }
+
+  const Scene& sc_;
+  const RunOptions& opt_;
+  dem::Simulation sim_;
+  RunFrame frame_;
+  std::string stage_ = "setup";
+  std::vector<Row> rows_;
+  std::string csv_;
+  Row iso_{};
+  double total_mass_ = 0, solid_area_ = 0;
+  double peak_q_ = -1e300, peak_eps_ = 0, lateral_err_max_ = 0;
+  Clock::time_point start_, last_progress_{};
+  long progress_steps_ = 0;
+  bool tty_ = false;
+  std::string eta_stage_;
+  double eta_t0_ = 0, eta_f0_ = 0;
+};
+
+}  // namespace
+
+int run_biaxial(const Scene& scene, const RunOptions& opt) {
+  Runner r(scene, opt);
+  return r.run();
+}
+
+}  // namespace app

@@ -1,0 +1,212 @@
+#include "state.hpp"
+
+#include <cmath>
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <unordered_map>
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include "files.hpp"
+
+namespace app {
+
+using dem::Mat2;
+using dem::real;
+
+namespace {
+
+toml::array mat(const Mat2& m) { return toml::array{m.xx, m.xy, m.yx, m.yy}; }
+
+Mat2 read_mat(const toml::table& t, const char* key, const std::string& file) {
+  const toml::array* a = t[key].as_array();
+  if (!a || a->size() != 4) throw std::runtime_error(file + ": " + key + ": expected 4 numbers");
+  double v[4];
+  for (int k = 0; k < 4; ++k) {
+    auto x = (*a)[size_t(k)].value<double>();
+    if (!x) throw std::runtime_error(file + ": " + key + ": expected numbers");
+    v[k] = *x;
+  }
+  return {real(v[0]), real(v[1]), real(v[2]), real(v[3])};
+}
+
+std::vector<std::vector<double>> read_csv(const std::string& path, const std::string& header) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open");
+  std::string line;
+  std::getline(in, line);
+  if (line != header) throw std::runtime_error(path + ": unexpected header (not a dem2d state file?)");
+  std::vector<std::vector<double>> rows;
+  const size_t ncol = size_t(std::count(header.begin(), header.end(), ',')) + 1;
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    const char* p = line.c_str();
+    char* end;
+    while (*p) {
+      row.push_back(std::strtod(p, &end));
+      if (end == p) break;
+      p = (*end == ',') ? end + 1 : end;
+    }
+    if (row.size() != ncol)
+      throw std::runtime_error(path + ":" + std::to_string(rows.size() + 2) + ": expected " + std::to_string(ncol) + " columns");
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+const char* kParticleHeader =
+    "gid,r,x,y,vx,vy,theta,omega,dux,duy,sx,sy,imx,imy,s0x,s0y,sdx,sdy,sddx,sddy,s3x,s3y,alpha,alpha3";
+const char* kContactHeader = "i,j,xi,yi,lx,ly,fel,fn,ft,cohesive";
+
+}  // namespace
+
+void write_state(const std::string& dir, const std::string& label, const dem::Simulation& sim,
+                 const RunFrame& frame) {
+  const auto& p = sim.p;
+  auto H = Kokkos::HostSpace();
+  auto s = Kokkos::create_mirror_view_and_copy(H, p.s);
+  auto v = Kokkos::create_mirror_view_and_copy(H, p.v);
+  auto a = Kokkos::create_mirror_view_and_copy(H, p.a);
+  auto b = Kokkos::create_mirror_view_and_copy(H, p.b);
+  auto img = Kokkos::create_mirror_view_and_copy(H, p.image);
+  auto th = Kokkos::create_mirror_view_and_copy(H, p.theta);
+  auto om = Kokkos::create_mirror_view_and_copy(H, p.omega);
+  auto al = Kokkos::create_mirror_view_and_copy(H, p.alpha);
+  auto al3 = Kokkos::create_mirror_view_and_copy(H, p.alpha3);
+  auto r = Kokkos::create_mirror_view_and_copy(H, p.radius);
+  auto gid = Kokkos::create_mirror_view_and_copy(H, p.gid);
+  const Mat2 h = sim.cell.h;
+
+  std::string out = std::string(kParticleHeader) + "\n";
+  out.reserve(size_t(p.n) * 400);
+  for (int i = 0; i < p.n; ++i) {
+    const dem::Vec2 x = h * dem::Vec2{s(i, 0), s(i, 1)};
+    const dem::Vec2 vr = h * dem::Vec2{v(i, 0), v(i, 1)};
+    const int g = gid(i);
+    const double s0x = frame.s0.empty() ? s(i, 0) + img(i, 0) : frame.s0[2 * g];
+    const double s0y = frame.s0.empty() ? s(i, 1) + img(i, 1) : frame.s0[2 * g + 1];
+    // Fluctuation du = u - eps . r = h (s_unwrapped - s0) (affine motion removed exactly).
+    const dem::Vec2 du = h * dem::Vec2{real(s(i, 0) + img(i, 0) - s0x), real(s(i, 1) + img(i, 1) - s0y)};
+    out += fmt::format("{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{},{},"
+                       "{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n",
+                       g, r(i), x.x, x.y, vr.x, vr.y, th(i), om(i), du.x, du.y, s(i, 0), s(i, 1), img(i, 0),
+                       img(i, 1), s0x, s0y, v(i, 0), v(i, 1), a(i, 0), a(i, 1), b(i, 0), b(i, 1), al(i), al3(i));
+  }
+
+  const auto& nl = sim.nl;
+  auto pi = Kokkos::create_mirror_view_and_copy(H, nl.pair_i);
+  auto pj = Kokkos::create_mirror_view_and_copy(H, nl.pair_j);
+  auto ft = Kokkos::create_mirror_view_and_copy(H, nl.ft);
+  auto coh = Kokkos::create_mirror_view_and_copy(H, nl.cohesive);
+  std::string con = std::string(kContactHeader) + "\n";
+  int ncontacts = 0;
+  for (int k = 0; k < nl.n_pairs; ++k) {
+    const int i = pi(k), j = pj(k);
+    const dem::Vec2 l = h * dem::min_image(dem::Vec2{s(j, 0) - s(i, 0), s(j, 1) - s(i, 1)});
+    const double d = std::sqrt(double(dem::dot(l, l)));
+    const double delta = double(r(i) + r(j)) - d;
+    if (delta < 0) continue;
+    const double fel = sim.contact.kn * delta;
+    const double fn = fel - (coh(k) ? double(sim.contact.f0) : 0.0);
+    const dem::Vec2 xi = h * dem::Vec2{s(i, 0), s(i, 1)};
+    con += fmt::format("{},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{}\n", gid(i), gid(j), xi.x,
+                       xi.y, l.x, l.y, fel, fn, ft(k), coh(k));
+    ++ncontacts;
+  }
+
+  toml::table meta{{"format", "dem2d-state"}, {"version", 1}, {"label", label}, {"stage", frame.stage},
+                   {"step", int64_t(sim.steps)}, {"time", double(sim.time)}, {"n", p.n},
+                   {"contacts", ncontacts}, {"bonds_broken", int64_t(sim.bonds_broken)},
+                   {"h", mat(h)}, {"hd", mat(sim.cell.hd)}, {"hdd", mat(sim.cell.hdd)},
+                   {"hddd", mat(sim.cell.hddd)}, {"h_ref", mat(frame.h_ref)},
+                   {"stress", mat(sim.last.stress())}, {"kn", double(sim.contact.kn)},
+                   {"kt", double(sim.contact.kt)}, {"mu", double(sim.contact.mu)}, {"f0", double(sim.contact.f0)}};
+  std::ostringstream ms;
+  ms << meta << "\n";
+
+  const std::string final_dir = dir + "/" + label;
+  const std::string tmp = dir + "/." + label + ".tmp";
+  std::filesystem::remove_all(tmp);
+  std::filesystem::create_directories(tmp);
+  write_atomic(tmp + "/particles.csv", out);
+  write_atomic(tmp + "/contacts.csv", con);
+  write_atomic(tmp + "/meta.toml", ms.str());
+  replace_dir(tmp, final_dir);
+}
+
+void read_state(const std::string& dir, dem::Simulation& sim, RunFrame& frame) {
+  const std::string mfile = dir + "/meta.toml";
+  toml::table meta;
+  try {
+    meta = toml::parse_file(mfile);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(mfile + ": cannot read state: " + e.what());
+  }
+  if (meta["format"].value_or(std::string()) != "dem2d-state" || meta["version"].value_or(0) != 1)
+    throw std::runtime_error(mfile + ": not a dem2d state, version 1");
+  const int n = meta["n"].value_or(0);
+  auto rows = read_csv(dir + "/particles.csv", kParticleHeader);
+  if (int(rows.size()) != n) throw std::runtime_error(dir + "/particles.csv: expected " + std::to_string(n) + " particles");
+  auto cons = read_csv(dir + "/contacts.csv", kContactHeader);
+
+  sim.p = dem::Particles(n);
+  auto& p = sim.p;
+  auto s = Kokkos::create_mirror_view(p.s); auto v = Kokkos::create_mirror_view(p.v);
+  auto a = Kokkos::create_mirror_view(p.a); auto b = Kokkos::create_mirror_view(p.b);
+  auto img = Kokkos::create_mirror_view(p.image);
+  auto th = Kokkos::create_mirror_view(p.theta); auto om = Kokkos::create_mirror_view(p.omega);
+  auto al = Kokkos::create_mirror_view(p.alpha); auto al3 = Kokkos::create_mirror_view(p.alpha3);
+  auto r = Kokkos::create_mirror_view(p.radius); auto gid = Kokkos::create_mirror_view(p.gid);
+  frame.s0.assign(size_t(2 * n), 0);
+  for (int i = 0; i < n; ++i) {
+    const auto& w = rows[size_t(i)];
+    const int g = int(w[0]);
+    if (g < 0 || g >= n) throw std::runtime_error(dir + "/particles.csv: gid out of range");
+    gid(i) = g; r(i) = real(w[1]); th(i) = real(w[6]); om(i) = real(w[7]);
+    s(i, 0) = real(w[10]); s(i, 1) = real(w[11]); img(i, 0) = int(w[12]); img(i, 1) = int(w[13]);
+    frame.s0[2 * g] = w[14]; frame.s0[2 * g + 1] = w[15];
+    v(i, 0) = real(w[16]); v(i, 1) = real(w[17]); a(i, 0) = real(w[18]); a(i, 1) = real(w[19]);
+    b(i, 0) = real(w[20]); b(i, 1) = real(w[21]); al(i) = real(w[22]); al3(i) = real(w[23]);
+  }
+  Kokkos::deep_copy(p.s, s); Kokkos::deep_copy(p.v, v); Kokkos::deep_copy(p.a, a); Kokkos::deep_copy(p.b, b);
+  Kokkos::deep_copy(p.image, img); Kokkos::deep_copy(p.theta, th); Kokkos::deep_copy(p.omega, om);
+  Kokkos::deep_copy(p.alpha, al); Kokkos::deep_copy(p.alpha3, al3); Kokkos::deep_copy(p.radius, r);
+  Kokkos::deep_copy(p.gid, gid);
+  dem::set_disk_masses(p, 1);
+  sim.cell.h = read_mat(meta, "h", mfile); sim.cell.hd = read_mat(meta, "hd", mfile);
+  sim.cell.hdd = read_mat(meta, "hdd", mfile); sim.cell.hddd = read_mat(meta, "hddd", mfile);
+  frame.h_ref = read_mat(meta, "h_ref", mfile);
+  frame.stage = meta["stage"].value_or(std::string());
+  sim.steps = meta["step"].value_or(int64_t(0));
+  sim.time = real(meta["time"].value_or(0.0));
+  sim.bonds_broken = meta["bonds_broken"].value_or(int64_t(0));
+
+  // Pair history by global ids, restored into the freshly built list.
+  std::unordered_map<long, std::pair<double, int>> hist;
+  for (const auto& c : cons) {
+    long gi = long(c[0]), gj = long(c[1]);
+    if (gi > gj) std::swap(gi, gj);
+    hist[gi * n + gj] = {c[8], int(c[9])};
+  }
+  sim.nl.n_pairs = 0;
+  dem::build_neighbors(sim.nl, p, sim.cell, false);
+  auto pi = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.nl.pair_i);
+  auto pj = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.nl.pair_j);
+  auto ft = Kokkos::create_mirror_view(sim.nl.ft);
+  auto coh = Kokkos::create_mirror_view(sim.nl.cohesive);
+  for (int k = 0; k < sim.nl.n_pairs; ++k) {
+    long gi = gid(pi(k)), gj = gid(pj(k));
+    if (gi > gj) std::swap(gi, gj);
+    auto it = hist.find(gi * n + gj);
+    ft(k) = it == hist.end() ? 0 : real(it->second.first);
+    coh(k) = it == hist.end() ? 0 : it->second.second;
+  }
+  Kokkos::deep_copy(sim.nl.ft, ft);
+  Kokkos::deep_copy(sim.nl.cohesive, coh);
+}
+
+}  // namespace app

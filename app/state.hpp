@@ -1,0 +1,23 @@
+// Snapshots of a run (state/<label>/): particles.csv, contacts.csv and meta.toml. They
+// hold enough to restart a stage and to draw every figure. Written to a temporary
+// folder and renamed into place.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "simulation.hpp"
+
+namespace app {
+
+struct RunFrame {
+  std::string stage;
+  dem::Mat2 h_ref;             // strain reference (start of biaxial loading)
+  std::vector<double> s0;      // unwrapped reduced positions at h_ref, by gid (x, y)
+};
+
+void write_state(const std::string& dir, const std::string& label, const dem::Simulation& sim,
+                 const RunFrame& frame);
+// Loads a snapshot into sim (particles, cell, history) and frame. Throws on any mismatch.
+void read_state(const std::string& dir, dem::Simulation& sim, RunFrame& frame);
+
+}  // namespace app
