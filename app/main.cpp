@@ -53,6 +53,7 @@ int main(int argc, char** argv) {
     opt.figures = !no_figures;
     const std::string script = std::string(DEM_SOURCE_DIR) + "/scripts/figures.py";
     if (std::filesystem::exists(script)) opt.figure_script = script;
+    if (std::filesystem::exists("/usr/bin/python3")) opt.python = "/usr/bin/python3";
     rc = app::run_biaxial(scene, opt);
   } catch (const std::exception& e) {
     std::cerr << "\nerror: " << e.what() << "\n";

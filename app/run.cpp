@@ -376,7 +376,7 @@ class Runner {
     log(fmt::format("done: {} steps, {:.1f} s wall, {:.3g} particle-steps/s; results in {}", sim_.steps, wall,
                     double(sim_.steps) * sim_.p.n / wall, opt_.outdir));
     if (opt_.figures && !opt_.figure_script.empty()) {
-      const std::string cmd = "python3 '" + opt_.figure_script + "' '" + opt_.outdir + "'";
+      const std::string cmd = opt_.python + " '" + opt_.figure_script + "' '" + opt_.outdir + "'";
       if (std::system(cmd.c_str()) != 0) log("warning: figure generation failed (" + cmd + ")");
     }
   }

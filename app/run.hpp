@@ -11,6 +11,7 @@ struct RunOptions {
   std::string outdir;
   bool figures = true;
   std::string figure_script;  // scripts/figures.py, found next to the executable's source
+  std::string python = "python3";  // Debian's /usr/bin/python3 (matplotlib) where present
 };
 
 // Returns the process exit code.

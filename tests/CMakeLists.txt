@@ -8,6 +8,7 @@ set(DEM_TEST_SOURCES
   test_normal_impact.cpp
   test_tangential.cpp
   test_cohesion.cpp
+  test_energy.cpp
 )
 add_executable(dem_physics_tests ${DEM_TEST_SOURCES})
 target_link_libraries(dem_physics_tests PRIVATE dem_kernels GTest::gtest)
