@@ -1,1 +1,6 @@
-
+find_package(benchmark REQUIRED)
+if(TARGET dem_app)
+  add_executable(dem_bench bench_kernels.cpp tiled_state.cpp)
+  set_target_properties(dem_bench PROPERTIES OUTPUT_NAME dem-bench)
+  target_link_libraries(dem_bench PRIVATE dem_app benchmark::benchmark)
+endif()

@@ -1,0 +1,132 @@
+// Kernel and whole-step benchmarks on tiled dense isotropic states (2,500 .. 360,000
+// disks). Counters: particles/s or pairs/s per kernel, particle-steps/s per step.
+// The state folder comes from DEM_BENCH_STATE (perf/run.sh makes it).
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <map>
+#include <memory>
+#include <stdexcept>
+
+#include "tiled_state.hpp"
+
+namespace {
+
+std::string state_dir() {
+  const char* s = std::getenv("DEM_BENCH_STATE");
+  if (!s) throw std::runtime_error("set DEM_BENCH_STATE to a state/iso folder (perf/run.sh does)");
+  return s;
+}
+
+// One system per tiling factor, built on first use and reused.
+dem::Simulation& system(int k) {
+  static std::map<int, std::unique_ptr<dem::Simulation>> cache;
+  auto& p = cache[k];
+  if (!p) {
+    p = std::make_unique<dem::Simulation>();
+    perf::make_tiled(state_dir(), k, *p);
+    p->run(50);  // settle the list and the history
+  }
+  return *p;
+}
+
+void sizes(benchmark::internal::Benchmark* b) {
+  for (int k : {1, 3, 6, 12}) b->Arg(k);
+  b->Unit(benchmark::kMillisecond)->UseRealTime();
+}
+
+void per_particle(benchmark::State& st, int n) {
+  st.counters["particles"] = n;
+  st.counters["particles_per_s"] = benchmark::Counter(double(n) * st.iterations(), benchmark::Counter::kIsRate);
+}
+
+void BM_Binning(benchmark::State& st) {
+  auto& sim = system(int(st.range(0)));
+  dem::Bins bins;
+  for (auto _ : st) {
+    dem::bin_particles(sim.p, sim.cell, 2 * sim.nl.r_max + sim.nl.skin, bins);
+    Kokkos::fence();
+  }
+  per_particle(st, sim.p.n);
+}
+BENCHMARK(BM_Binning)->Apply(sizes);
+
+void BM_NeighborBuild(benchmark::State& st) {
+  auto& sim = system(int(st.range(0)));
+  for (auto _ : st) {
+    dem::build_neighbors(sim.nl, sim.p, sim.cell, false);
+    Kokkos::fence();
+  }
+  per_particle(st, sim.p.n);
+  st.counters["pairs"] = sim.nl.n_pairs;
+}
+BENCHMARK(BM_NeighborBuild)->Apply(sizes);
+
+template <bool Friction, bool Cohesion, bool Rotation, bool Damping>
+void BM_Force(benchmark::State& st) {
+  auto& sim = system(int(st.range(0)));
+  const dem::ModelFlags flags{Friction, Cohesion, Rotation, Damping};
+  for (auto _ : st) {
+    // dt = 0: the tangential springs do not drift while the kernel is repeated.
+    auto r = dem::compute_forces(flags, sim.contact, sim.p, sim.nl, sim.cell, 0);
+    benchmark::DoNotOptimize(r);
+    Kokkos::fence();
+  }
+  per_particle(st, sim.p.n);
+  st.counters["pairs_per_s"] = benchmark::Counter(double(sim.nl.n_pairs) * st.iterations(), benchmark::Counter::kIsRate);
+}
+BENCHMARK_TEMPLATE(BM_Force, false, false, false, false)->Name("BM_Force/frictionless")->Apply(sizes);
+BENCHMARK_TEMPLATE(BM_Force, false, false, false, true)->Name("BM_Force/frictionless_damped")->Apply(sizes);
+BENCHMARK_TEMPLATE(BM_Force, true, false, true, true)->Name("BM_Force/frictional")->Apply(sizes);
+BENCHMARK_TEMPLATE(BM_Force, true, true, true, true)->Name("BM_Force/cohesive_frictional")->Apply(sizes);
+
+template <dem::Integrator S>
+void BM_Integrate(benchmark::State& st) {
+  auto& sim = system(int(st.range(0)));
+  for (auto _ : st) {
+    dem::advance_particles(S, sim.p, 1e-9, true);
+    dem::complete_particles(S, sim.p, sim.cell, 1e-9, true);
+    Kokkos::fence();
+  }
+  per_particle(st, sim.p.n);
+}
+BENCHMARK_TEMPLATE(BM_Integrate, dem::Integrator::Gear)->Name("BM_Integrate/gear")->Apply(sizes);
+BENCHMARK_TEMPLATE(BM_Integrate, dem::Integrator::Verlet)->Name("BM_Integrate/verlet")->Apply(sizes);
+
+void BM_EnergyReduction(benchmark::State& st) {
+  auto& sim = system(int(st.range(0)));
+  for (auto _ : st) {
+    auto e = dem::energies(sim.p, sim.nl, sim.cell, sim.contact);
+    benchmark::DoNotOptimize(e);
+  }
+  per_particle(st, sim.p.n);
+}
+BENCHMARK(BM_EnergyReduction)->Apply(sizes);
+
+// Everything a biaxial step does, rebuilds amortised as in a run.
+void BM_BiaxialStep(benchmark::State& st) {
+  auto& sim = system(int(st.range(0)));
+  const long steps = 20;
+  for (auto _ : st) {
+    sim.run(steps);
+    Kokkos::fence();
+  }
+  st.counters["particles"] = sim.p.n;
+  st.counters["particle_steps_per_s"] =
+      benchmark::Counter(double(sim.p.n) * steps * st.iterations(), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_BiaxialStep)->Apply(sizes);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Kokkos::initialize(argc, argv);
+  int rc = 0;
+  {
+    benchmark::Initialize(&argc, argv);
+    if (benchmark::ReportUnrecognizedArguments(argc, argv)) rc = 1;
+    else benchmark::RunSpecifiedBenchmarks();
+  }
+  Kokkos::finalize();
+  return rc;
+}
