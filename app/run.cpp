@@ -346,12 +346,15 @@ class Runner {
       double qs = 0; int nq = 0;
       for (auto* r : bx) if (r->eps11 >= e_q) { qs += r->q; ++nq; }
       const double qres = nq ? qs / nq : 0;
-      // Onset: first strain after the peak where q is within 10 % of the drop to the residual.
+      // Onset: first strain after the peak where q, averaged over a 0.5 % strain window,
+      // has come down to within 10 % of the drop from peak to residual.
       double onset = e_end;
-      for (auto it = bx.rbegin(); it != bx.rend(); ++it) {
-        if ((*it)->eps11 < peak_eps_) break;
-        if ((*it)->q - qres > 0.1 * (peak_q_ - qres)) break;
-        onset = (*it)->eps11;
+      for (size_t a = 0; a < bx.size(); ++a) {
+        if (bx[a]->eps11 <= peak_eps_) continue;
+        double qs_w = 0; int nw = 0;
+        for (auto* r : bx)
+          if (std::abs(r->eps11 - bx[a]->eps11) <= 0.0025) { qs_w += r->q; ++nw; }
+        if (qs_w / nw - qres <= 0.1 * (peak_q_ - qres)) { onset = bx[a]->eps11; break; }
       }
       sum.insert("peak", toml::table{{"eps11", peak_eps_}, {"q_over_s0", peak_q_}});
       sum.insert("residual", toml::table{{"q_over_s0", qres}, {"onset_eps11", onset}});

@@ -57,7 +57,7 @@ struct Scene {
   double mu = 0.5;
   double cohesion = 1;          // F0 in <d> sigma0
   bool reequilibrate = true;    // settle at sigma0 with cohesion on before straining
-  double biaxial_cell_mass = 0.01;  // m_h during loading, in units of the total particle mass
+  double biaxial_cell_mass = 0.002;  // m_h during loading, in units of the total particle mass
   double biaxial_cell_damping = 0;  // cell damping during loading (its lag adds to the stress error)
   std::vector<double> snapshots{0.01, 0.02, 0.03, 0.04, 0.06, 0.08};
   double output_strain = 5e-4;  // one timeseries row per this much axial strain
