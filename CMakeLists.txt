@@ -32,6 +32,7 @@ endif()
 message(STATUS "dem2d: Kokkos ${Kokkos_VERSION}, devices: ${Kokkos_DEVICES}, real = ${DEM_REAL}")
 
 add_subdirectory(kernels)
+add_subdirectory(analysis)
 if(DEM_BUILD_APP)
   add_subdirectory(app)
 endif()

@@ -1,148 +1,578 @@
-#!/usr/bin/env python3
-"""Figures of a dem-biaxial run folder (matplotlib): stress-strain curve with the
-snapshot points (paper fig. 6 left), force-chain maps of every snapshot (fig. 7) and
-the particle diameter histogram (fig. 5 left). Usage: figures.py RUN_DIR [--pdf]
+#!/usr/bin/python3
+"""Figures of a dem-biaxial run folder (the paper's figs. 5-9 and the band analysis).
 
-Axis 1 (axial, the loading direction) is drawn vertical, axis 2 horizontal (SPEC.md).
+Usage: /usr/bin/python3 scripts/figures.py RUN_DIR [--pdf] [--svg] [--no-analyze] [--state LABEL]
+
+Runs dem-analyze on RUN_DIR first (found through $DEM_ANALYZE, then
+build/*/analysis/dem-analyze under the repository, then PATH), which writes
+RUN_DIR/analysis/ (the fields drawn here), RUN_DIR/vtk/ and merges `bands`,
+`fabric`, `sizes` into RUN_DIR/summary.json; then draws into RUN_DIR/figures/:
+
+  fig5_sizes_fabric     diameter histogram and contact orientation rose at iso
+  fig6_stress_strain    q/sigma0 and eps_v against eps11, snapshots marked a, b, ...
+  fig6_strain_map       local strain invariant eps_q at the final state
+  fig7_force_chains     force-chain maps of the marked snapshots (and one file each)
+  fig8_band_zoom        zoom on a shear band, band limits dashed
+  fig9_fluctuation      displacement fluctuation arrows at the final state
+  bands                 orientation scan and band profile (how the bands were found)
+
+PNG always; PDF (--pdf) or SVG (--svg) too. Axis 1 (axial) is drawn vertical, axis 2
+horizontal (SPEC.md). Needs Debian's python (matplotlib, numpy). docs/analysis.md.
 """
-import csv
+import argparse
+import glob
+import json
 import os
+import shutil
+import subprocess
 import sys
 
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from matplotlib.collections import LineCollection  # noqa: E402
+from matplotlib.collections import EllipseCollection, LineCollection  # noqa: E402
+
+GREY = (0.5, 0.5, 0.5, 1.0)
+ORANGE = (1.0, 0.5, 0.0, 1.0)
+REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+# --- reading --------------------------------------------------------------------
+def read_csv(path):
+    """Numeric CSV with a header (and '#' comments) as a numpy record array."""
+    with open(path) as f:
+        lines = [l for l in f if not l.startswith("#")]
+    data = np.genfromtxt(lines, delimiter=",", names=True, dtype=float)
+    return np.atleast_1d(data)
 
 
 def read_timeseries(path):
     with open(path) as f:
         lines = [l for l in f if not l.startswith("#")]
-    rows = list(csv.DictReader(lines))
-    return rows
-
-
-def read_csv(path):
-    data = np.genfromtxt(path, delimiter=",", names=True)
-    return np.atleast_1d(data)
+    header = lines[0].strip().split(",")
+    rows = [l.strip().split(",") for l in lines[1:] if l.strip()]
+    cols = {k: [r[i] for r in rows] for i, k in enumerate(header)}
+    out = {"stage": np.array(cols["stage"])}
+    for k in header[1:]:
+        out[k] = np.array([float(x) for x in cols[k]])
+    return out
 
 
 def read_meta(path):
+    """The flat keys of a state's meta.toml (numbers, strings, 4-number arrays)."""
     meta = {}
     with open(path) as f:
         for line in f:
-            if "=" in line:
-                k, v = line.split("=", 1)
-                meta[k.strip()] = v.strip()
+            if "=" not in line or line.lstrip().startswith("#"):
+                continue
+            k, v = line.split("=", 1)
+            k, v = k.strip(), v.strip()
+            if v.startswith("["):
+                meta[k] = np.array([float(x) for x in v.strip("[] ").split(",")]).reshape(2, 2)
+            elif v[:1] in "'\"":
+                meta[k] = v.strip("'\"")
+            else:
+                try:
+                    meta[k] = float(v)
+                except ValueError:
+                    meta[k] = v
     return meta
 
 
-def matrix(text):
-    vals = [float(x) for x in text.strip("[] ").split(",")]
-    return np.array([[vals[0], vals[1]], [vals[2], vals[3]]])
+class State:
+    """One state of the run: meta, particles, contacts, and its analysis files if any."""
+
+    def __init__(self, run, label):
+        self.label = label
+        self.dir = os.path.join(run, "state", label)
+        self.adir = os.path.join(run, "analysis", label)
+        self.meta = read_meta(os.path.join(self.dir, "meta.toml"))
+        self.h = self.meta["h"]
+        self.h_ref = self.meta.get("h_ref", self.h)
+        self.eps11 = 1 - self.h[0, 0] / self.h_ref[0, 0]
+        self._p = self._c = self._a = self._seg = None
+
+    @property
+    def particles(self):
+        if self._p is None:
+            p = read_csv(os.path.join(self.dir, "particles.csv"))
+            self._p = p[np.argsort(p["gid"])]
+        return self._p
+
+    @property
+    def contacts(self):
+        if self._c is None:
+            self._c = read_csv(os.path.join(self.dir, "contacts.csv"))
+        return self._c
+
+    def analysis(self, name):
+        path = os.path.join(self.adir, name)
+        return read_csv(path) if os.path.exists(path) else None
+
+    @property
+    def fields(self):
+        if self._a is None:
+            self._a = self.analysis("particles.csv")
+        return self._a
+
+    def segments(self):
+        """Force-chain segments (xa, ya, xb, yb, fel, cohesive), boundary-crossing contacts twice."""
+        if self._seg is not None:
+            return self._seg
+        s = self.analysis("segments.csv")
+        if s is not None and s.size:
+            self._seg = (np.stack([s["xa"], s["ya"]], 1), np.stack([s["xb"], s["yb"]], 1), s["fel"], s["cohesive"] > 0)
+            return self._seg
+        c, p = self.contacts, self.particles
+        if c.size == 0:
+            self._seg = (np.zeros((0, 2)), np.zeros((0, 2)), np.zeros(0), np.zeros(0, bool))
+            return self._seg
+        xi = np.stack([c["xi"], c["yi"]], 1)
+        l = np.stack([c["lx"], c["ly"]], 1)
+        end = xi + l
+        se = end @ np.linalg.inv(self.h).T
+        cross = np.any((se < -1e-12) | (se >= 1 + 1e-12), axis=1)
+        xj = np.stack([p["x"], p["y"]], 1)[c["j"].astype(int)]
+        a = np.concatenate([xi, xj[cross] - l[cross]])
+        b = np.concatenate([end, xj[cross]])
+        self._seg = (a, b, np.concatenate([c["fel"], c["fel"][cross]]),
+                     np.concatenate([c["cohesive"], c["cohesive"][cross]]) > 0)
+        return self._seg
 
 
-def save(fig, out, name, pdf):
-    fig.savefig(os.path.join(out, name + ".png"), dpi=130, bbox_inches="tight")
-    if pdf:
-        fig.savefig(os.path.join(out, name + ".pdf"), bbox_inches="tight")
-    plt.close(fig)
+def states_of(run):
+    sd = os.path.join(run, "state")
+    if not os.path.isdir(sd):
+        return []
+    found = []
+    for lab in os.listdir(sd):
+        if lab.startswith(".") or not os.path.exists(os.path.join(sd, lab, "meta.toml")):
+            continue
+        st = State(run, lab)
+        found.append((st.meta.get("step", 0), lab, st))
+    return [s for _, _, s in sorted(found, key=lambda x: (x[0], x[1]))]
 
 
-def stress_strain(run, out, snaps, pdf):
-    rows = [r for r in read_timeseries(os.path.join(run, "timeseries.csv")) if r["stage"] == "biaxial"]
-    if not rows:
+def marked(states):
+    """Biaxial snapshots after iso, one per strain, lettered a, b, ... (paper fig. 6 points)."""
+    out = []
+    for st in states:
+        if st.label == "iso":
+            continue
+        if any(abs(st.eps11 - o.eps11) < 1e-4 for o in out):
+            continue
+        out.append(st)
+    out.sort(key=lambda s: s.eps11)
+    return [(chr(ord("a") + k), s) for k, s in enumerate(out)]
+
+
+# --- dem-analyze ----------------------------------------------------------------
+def find_analyzer():
+    env = os.environ.get("DEM_ANALYZE")
+    if env:
+        return env if os.access(env, os.X_OK) else None
+    cands = [os.path.join(REPO, "build", "openmp", "analysis", "dem-analyze")]
+    cands += sorted(glob.glob(os.path.join(REPO, "build", "*", "analysis", "dem-analyze")),
+                    key=lambda p: -os.path.getmtime(p))
+    for c in cands:
+        if os.access(c, os.X_OK):
+            return c
+    return shutil.which("dem-analyze")
+
+
+def run_analyzer(run, state):
+    exe = find_analyzer()
+    if not exe:
+        print("figures: dem-analyze not found (set DEM_ANALYZE or build the project); "
+              "drawing from the state files only", file=sys.stderr)
+        return False
+    cmd = [exe, run] + (["--state", state] if state else [])
+    if subprocess.call(cmd) != 0:
+        print("figures: dem-analyze failed: " + " ".join(cmd), file=sys.stderr)
+        return False
+    return True
+
+
+# --- drawing helpers --------------------------------------------------------------
+class Saver:
+    def __init__(self, out, formats):
+        self.out, self.formats, self.written = out, formats, []
+
+    def __call__(self, fig, name):
+        for ext in ["png"] + self.formats:
+            path = os.path.join(self.out, name + "." + ext)
+            fig.savefig(path, dpi=150 if ext == "png" else None, bbox_inches="tight")
+            self.written.append(path)
+        plt.close(fig)
+
+
+def vh(x):
+    """(x1, x2) points to plot coordinates (horizontal x2, vertical x1)."""
+    x = np.asarray(x)
+    return x[..., ::-1]
+
+
+def cell_axes(ax, h, pad=0.0):
+    corners = np.array([[0, 0], [1, 0], [1, 1], [0, 1], [0, 0]]) @ h.T
+    pc = vh(corners)
+    ax.plot(pc[:, 0], pc[:, 1], "k-", lw=0.6)
+    ax.set_aspect("equal")
+    ax.set_xlim(pc[:, 0].min() - pad, pc[:, 0].max() + pad)
+    ax.set_ylim(pc[:, 1].min() - pad, pc[:, 1].max() + pad)
+    ax.set_xlabel(r"$x_2$")
+    ax.set_ylabel(r"$x_1$ (axial)")
+
+
+def periodic_disks(x, r, h, margin):
+    """Disk centres and their images that reach into the cell (within margin, reduced)."""
+    s = x @ np.linalg.inv(h).T
+    xs, rs, idx = [], [], []
+    for a in (-1, 0, 1):
+        for b in (-1, 0, 1):
+            t = s + np.array([a, b])
+            keep = np.all((t > -margin) & (t < 1 + margin), axis=1)
+            xs.append((t[keep]) @ h.T)
+            rs.append(r[keep])
+            idx.append(np.nonzero(keep)[0])
+    return np.concatenate(xs), np.concatenate(rs), np.concatenate(idx)
+
+
+def disks(ax, x, r, colors=None, values=None, cmap=None, vmin=None, vmax=None, edge=None, lw=0.0):
+    ec = EllipseCollection(2 * r, 2 * r, np.zeros_like(r), units="xy", offsets=vh(x), transOffset=ax.transData,
+                           cmap=cmap, edgecolors=edge if edge is not None else "none", linewidths=lw)
+    if values is not None:
+        ec.set_array(values)
+        ec.set_clim(vmin, vmax)
+    elif colors is not None:
+        ec.set_facecolor(colors)
+    ax.add_collection(ec)
+    return ec
+
+
+def chain_widths(fel, h, fig_width_in):
+    """Line widths in points proportional to f_el: the mean force an eighth of a diameter."""
+    return widths_for(fel, fig_width_in * 72.0 / max(h[1, 1], 1e-9))
+
+
+def widths_for(fel, pts_per_d):
+    mean = max(np.mean(fel[fel > 0]) if np.any(fel > 0) else 1.0, 1e-12)
+    return np.clip(0.125 * pts_per_d * fel / mean, 0.05, 0.6 * pts_per_d)
+
+
+def draw_chains(ax, st, fig_width_in, window=None):
+    a, b, fel, coh = st.segments()
+    if window is not None:
+        # Images of every segment near the window (the zoom may straddle a face).
+        (lo, hi), h = window, st.h
+        A, B, F, C = [], [], [], []
+        for i in (-1, 0, 1):
+            for j in (-1, 0, 1):
+                sh = h @ np.array([i, j])
+                aa, bb = a + sh, b + sh
+                m = (np.minimum(aa, bb) < hi).all(1) & (np.maximum(aa, bb) > lo).all(1)
+                A.append(aa[m]); B.append(bb[m]); F.append(fel[m]); C.append(coh[m])
+        a, b, fel, coh = map(np.concatenate, (A, B, F, C))
+    if len(fel) == 0:
         return
-    e11 = np.array([float(r["eps11"]) for r in rows]) * 100
-    q = np.array([float(r["q_over_s0"]) for r in rows])
-    ev = np.array([float(r["epsv"]) for r in rows]) * 100
-    fig, ax = plt.subplots(figsize=(5.5, 4))
-    ax.plot(e11, q, "k-", label=r"$q/\sigma_0$")
-    for label, e in snaps:
-        qi = np.interp(e * 100, e11, q)
-        ax.plot(e * 100, qi, "o", color="tab:red", ms=5)
-        ax.annotate(label, (e * 100, qi), textcoords="offset points", xytext=(3, 5), fontsize=8)
+    w = chain_widths(fel, st.h, fig_width_in) if window is None else \
+        widths_for(fel, fig_width_in * 72.0 / (window[1] - window[0]).max())
+    seg = np.stack([vh(a), vh(b)], 1)
+    for sel, col in ((coh, GREY), (~coh, ORANGE)):  # orange on top
+        if np.any(sel):
+            ax.add_collection(LineCollection(seg[sel], linewidths=w[sel], colors=[col], capstyle="round"))
+
+
+def cmap_named(name):
+    try:
+        return matplotlib.colormaps[name]
+    except (KeyError, AttributeError):
+        return plt.get_cmap("viridis")
+
+
+# --- figures --------------------------------------------------------------------------
+def fig5(run, states, save):
+    iso = next((s for s in states if s.label == "iso"), states[0] if states else None)
+    if iso is None:
+        return
+    fig = plt.figure(figsize=(9, 3.8))
+    ax = fig.add_subplot(1, 2, 1)
+    d = 2 * iso.particles["r"]
+    ax.hist(d, bins=20, color="0.6", edgecolor="k")
+    ax.set_xlabel(r"diameter $d/\langle d\rangle$")
+    ax.set_ylabel("particles")
+    ax.set_title(f"size distribution ({len(d)} disks, $d_{{max}}/d_{{min}}$ = {d.max() / d.min():.2f})", fontsize=9)
+    ax = fig.add_subplot(1, 2, 2, projection="polar")
+    o = os.path.join(run, "analysis", f"orientation_{iso.label}.csv")
+    if os.path.exists(o):
+        t = read_csv(o)
+        lo, dens = np.radians(t["angle_lo_deg"]), t["density"]
+        width = np.radians(t["angle_hi_deg"] - t["angle_lo_deg"])
+    else:
+        c = iso.contacts
+        ang = np.mod(np.arctan2(c["lx"], c["ly"]), np.pi)
+        n, edges = np.histogram(ang, bins=36, range=(0, np.pi))
+        lo, width = edges[:-1], np.diff(edges)
+        dens = n / max(n.sum(), 1) / width
+    for off in (0, np.pi):  # normals are undirected: the rose is symmetric
+        ax.bar(lo + off, dens, width=width, align="edge", color="0.6", edgecolor="k", lw=0.4)
+    ax.plot(np.linspace(0, 2 * np.pi, 200), np.full(200, 1 / np.pi), "r--", lw=0.8)
+    ax.set_yticklabels([])
+    ax.set_title("contact orientation at iso (0 deg = axis 2, 90 deg = axis 1);\n"
+                 "dashed: isotropic " + fabric_text(run), fontsize=8)
+    save(fig, "fig5_sizes_fabric")
+
+
+def fabric_text(run):
+    s = load_summary(run).get("fabric")
+    return f"(anisotropy a = {s['anisotropy']:.3f})" if s and s.get("anisotropy") is not None else ""
+
+
+def load_summary(run):
+    try:
+        with open(os.path.join(run, "summary.json")) as f:
+            return json.load(f)
+    except (OSError, ValueError):
+        return {}
+
+
+def fig6_left(run, marks, save):
+    path = os.path.join(run, "timeseries.csv")
+    if not os.path.exists(path):
+        return
+    ts = read_timeseries(path)
+    b = ts["stage"] == "biaxial"
+    if not np.any(b):
+        return
+    e11, q, ev = 100 * ts["eps11"][b], ts["q_over_s0"][b], 100 * ts["epsv"][b]
+    fig, ax = plt.subplots(figsize=(5.8, 4.2))
+    ax.plot(e11, q, "k-", lw=1.2, label=r"$(\sigma_{11}-\sigma_{22})/\sigma_0$")
+    for letter, st in marks:
+        qi = np.interp(100 * st.eps11, e11, q)
+        ax.plot(100 * st.eps11, qi, "o", color="tab:red", ms=5, zorder=5)
+        ax.annotate(f"{letter}", (100 * st.eps11, qi), textcoords="offset points", xytext=(3, 6), fontsize=9,
+                    color="tab:red")
     ax.set_xlabel(r"$\varepsilon_{11}$ (%)")
     ax.set_ylabel(r"$(\sigma_{11}-\sigma_{22})/\sigma_0$")
+    ax.set_ylim(bottom=0)
     ax2 = ax.twinx()
-    ax2.plot(e11, ev, "b--", label=r"$\varepsilon_v$")
+    ax2.plot(e11, ev, "b--", lw=1.0, label=r"$\varepsilon_v$")
     ax2.set_ylabel(r"$\varepsilon_v$ (%) (contraction > 0)", color="b")
-    fig.legend(loc="lower right", bbox_to_anchor=(0.85, 0.15))
-    save(fig, out, "stress_strain", pdf)
+    ax2.tick_params(axis="y", colors="b")
+    h1, l1 = ax.get_legend_handles_labels()
+    h2, l2 = ax2.get_legend_handles_labels()
+    ax.legend(h1 + h2, l1 + l2, loc="center right", fontsize=8)
+    txt = ", ".join(f"{k}: {st.label}" for k, st in marks)
+    ax.set_title(txt, fontsize=7)
+    save(fig, "fig6_stress_strain")
 
 
-def force_chains(state_dir, out, name, pdf):
-    meta = read_meta(os.path.join(state_dir, "meta.toml"))
-    h = matrix(meta["h"])
-    c = read_csv(os.path.join(state_dir, "contacts.csv"))
-    if c.size == 0:
+def fig6_right(st, save, summary_bands):
+    f = st.fields
+    if f is None:
         return
-    # Draw axis 1 vertical: plot (x2, x1). Contacts across the boundary appear on both sides.
-    xi = np.stack([c["xi"], c["yi"]], axis=1)
-    l = np.stack([c["lx"], c["ly"]], axis=1)
-    segs = []
-    for shift in (np.zeros(2),):
-        a = xi + shift
-        b = a + l
-        segs.append(np.stack([a, b], axis=1))
-    seg = np.concatenate(segs)
-    # wrapped copies for contacts leaving the cell
-    hinv = np.linalg.inv(h)
-    end_s = (hinv @ (xi + l).T).T
-    off = np.floor(end_s)
-    cross = np.any(off != 0, axis=1)
-    back = (h @ off[cross].T).T
-    seg2 = np.stack([xi[cross] + l[cross] - back - l[cross], xi[cross] + l[cross] - back], axis=1)
-    fel = np.concatenate([c["fel"], c["fel"][cross]])
-    coh = np.concatenate([c["cohesive"], c["cohesive"][cross]]) > 0
-    seg = np.concatenate([seg, seg2])[:, :, ::-1]  # (x2, x1)
-    width = 2.0 * fel / max(fel.mean(), 1e-12) * (3000.0 / max(len(fel), 1)) ** 0.5 * 0.3
-    colors = np.where(coh[:, None], np.array([[0.55, 0.55, 0.55, 1]]), np.array([[1.0, 0.5, 0.0, 1]]))
-    fig, ax = plt.subplots(figsize=(6, 6 * h[0, 0] / h[1, 1]))
-    ax.add_collection(LineCollection(seg, linewidths=width, colors=colors))
-    corners = np.array([[0, 0], [1, 0], [1, 1], [0, 1], [0, 0]]) @ h.T
-    ax.plot(corners[:, 1], corners[:, 0], "k-", lw=0.5)
+    p = st.particles
+    x = np.stack([p["x"], p["y"]], 1)
+    q = f["eps_q"]
+    xs, rs, idx = periodic_disks(x, p["r"], st.h, p["r"].max() / st.h.diagonal().min())
+    fin = np.isfinite(q)
+    vmax = np.nanpercentile(q, 99) if np.any(fin) else 1
+    w = 6.0
+    fig, ax = plt.subplots(figsize=(w + 1.2, w * st.h[0, 0] / st.h[1, 1]))
+    ec = disks(ax, xs, rs, values=np.where(np.isfinite(q[idx]), q[idx], 0), cmap=cmap_named("turbo"), vmin=0,
+               vmax=vmax)
+    cell_axes(ax, st.h)
+    fig.colorbar(ec, ax=ax, fraction=0.046, pad=0.03,
+                 label=r"$\varepsilon_q=\sqrt{(\varepsilon_{11}-\varepsilon_{22})^2/4+\varepsilon_{12}^2}$")
+    title = f"{st.label}: $\\varepsilon_{{11}}$ = {100 * st.eps11:.2f} %, local strain since the start of loading"
+    if summary_bands and summary_bands.get("count"):
+        title += (f"\n{summary_bands['count']} band(s) at {summary_bands['angle_deg']:.1f} deg "
+                  f"(admissible {summary_bands['admissible_angle_deg']:.1f}), width {summary_bands['width_d']:.1f} <d>")
+    ax.set_title(title, fontsize=8)
+    save(fig, "fig6_strain_map")
+
+
+def fig7(marks, save):
+    for letter, st in marks:
+        w = 6.0
+        fig, ax = plt.subplots(figsize=(w, w * st.h[0, 0] / st.h[1, 1]))
+        draw_chains(ax, st, w)
+        cell_axes(ax, st.h)
+        ax.set_title(f"({letter}) {st.label}: $\\varepsilon_{{11}}$ = {100 * st.eps11:.2f} %; grey cohesive, "
+                     f"orange cohesion lost; width ~ $f_{{el}}$", fontsize=8)
+        save(fig, "fig7_force_chains_" + st.label)
+    if not marks:
+        return
+    n = len(marks)
+    cols = 4 if n in (7, 8) else min(3, n)
+    rows = (n + cols - 1) // cols
+    st0 = marks[0][1]
+    w = 4.0
+    fig, axes = plt.subplots(rows, cols, figsize=(w * cols, w * rows * st0.h[0, 0] / st0.h[1, 1] + 0.4 * rows),
+                             squeeze=False)
+    for k, (letter, st) in enumerate(marks):
+        ax = axes[k // cols][k % cols]
+        draw_chains(ax, st, w)
+        cell_axes(ax, st.h)
+        ax.set_title(f"({letter}) $\\varepsilon_{{11}}$ = {100 * st.eps11:.1f} %", fontsize=9)
+        ax.set_xticks([]); ax.set_yticks([]); ax.set_xlabel(""); ax.set_ylabel("")
+    for k in range(n, rows * cols):
+        axes[k // cols][k % cols].axis("off")
+    fig.suptitle("force chains: width ~ $f_{el}$, grey cohesive, orange cohesion lost", fontsize=10)
+    save(fig, "fig7_force_chains")
+
+
+def band_geometry(bands):
+    """(normal, period, band) of the strongest band of the first family, or None."""
+    fams = (bands or {}).get("families") or []
+    if not fams or not fams[0].get("bands"):
+        return None
+    fam = fams[0]
+    band = max(fam["bands"], key=lambda b: b["height"])
+    return np.array(fam["normal"]), fam["period_d"], band, fam
+
+
+def fig8(st, bands, save, mean_d):
+    g = band_geometry(bands)
+    if g is None:
+        return
+    n, period_d, band, fam = g
+    period = period_d * mean_d
+    t = np.array([-n[1], n[0]])
+    c = st.h @ np.array([0.5, 0.5])
+    k = np.round((n @ c - band["center_w"]) / period)
+    xc = c + (band["center_w"] + k * period - n @ c) * n
+    half = max(8.0 * mean_d, 1.5 * (band["right_w"] - band["left_w"]))
+    lo, hi = xc - half, xc + half
+    w = 6.5
+    fig, ax = plt.subplots(figsize=(w, w))
+    p = st.particles
+    x = np.stack([p["x"], p["y"]], 1)
+    xs, rs, _ = periodic_disks(x, p["r"], st.h, 0.5)
+    m = np.all((xs > lo - 1) & (xs < hi + 1), axis=1)
+    disks(ax, xs[m], rs[m], colors=[(0.93, 0.93, 0.93, 1)], edge=(0.6, 0.6, 0.6, 1), lw=0.4)
+    draw_chains(ax, st, w, window=(lo - 1, hi + 1))
+    for edge in (band["left_w"], band["right_w"]):
+        p0 = xc + (edge - band["center_w"]) * n
+        ends = np.array([p0 - 3 * half * t, p0 + 3 * half * t])
+        ax.plot(vh(ends)[:, 0], vh(ends)[:, 1], "k--", lw=1.2)
     ax.set_aspect("equal")
-    ax.set_xlim(corners[:, 1].min(), corners[:, 1].max())
-    ax.set_ylim(corners[:, 0].min(), corners[:, 0].max())
-    ax.set_xlabel("$x_2$")
-    ax.set_ylabel("$x_1$ (axial)")
-    ax.set_title(f"{name}: grey cohesive, orange cohesion lost; width ~ $f_{{el}}$", fontsize=9)
-    save(fig, out, "force_chains_" + name, pdf)
+    ax.set_xlim(lo[1], hi[1])
+    ax.set_ylim(lo[0], hi[0])
+    ax.set_xlabel(r"$x_2$")
+    ax.set_ylabel(r"$x_1$ (axial)")
+    ax.set_title(f"{st.label}: zoom on a band at {fam['angle_deg']:.1f} deg, width {band['width_d']:.1f} <d> "
+                 f"(dashed: half maximum of $\\varepsilon_q$);\ngrey cohesive, orange cohesion lost", fontsize=8)
+    save(fig, "fig8_band_zoom")
 
 
-def diameters(state_dir, out, pdf):
-    p = read_csv(os.path.join(state_dir, "particles.csv"))
-    fig, ax = plt.subplots(figsize=(4.5, 3.5))
-    ax.hist(2 * p["r"], bins=30, color="0.5", edgecolor="k")
-    ax.set_xlabel("diameter $d/\\langle d \\rangle$")
-    ax.set_ylabel("count")
-    save(fig, out, "diameters", pdf)
+def fig9(st, save, mean_d):
+    p = st.particles
+    f = st.fields
+    x = np.stack([p["x"], p["y"]], 1)
+    du = np.stack([f["dux"], f["duy"]], 1) if f is not None else np.stack([p["dux"], p["duy"]], 1)
+    mag = np.linalg.norm(du, axis=1)
+    ref = max(np.percentile(mag, 99), 1e-12)
+    w = 6.5
+    fig, ax = plt.subplots(figsize=(w + 1.2, w * st.h[0, 0] / st.h[1, 1]))
+    # Arrow of the 99th-percentile fluctuation drawn 2 <d> long.
+    qv = ax.quiver(x[:, 1], x[:, 0], du[:, 1], du[:, 0], mag, cmap=cmap_named("viridis"), angles="xy",
+                   scale_units="xy", scale=ref / (2.0 * mean_d), width=0.0018, headwidth=3, headlength=4,
+                   clim=(0, ref))
+    cell_axes(ax, st.h)
+    fig.colorbar(qv, ax=ax, fraction=0.046, pad=0.03, label=r"$|\delta u|/\langle d\rangle$")
+    ax.set_title(f"{st.label}: displacement fluctuation $\\delta u = u - \\varepsilon\\cdot r$ since the start of "
+                 f"loading\n(arrow of {ref / mean_d:.2f} <d> drawn 2 <d> long)", fontsize=8)
+    save(fig, "fig9_fluctuation")
 
 
-def main():
-    if len(sys.argv) < 2:
-        print(__doc__)
+def fig_bands(st, bands, save):
+    scan = st.analysis("band_scan.csv")
+    prof = st.analysis("band_profile.csv")
+    cand = st.analysis("band_candidates.csv")
+    if scan is None:
+        return
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 3.8))
+    a1.plot(scan["angle_deg"], scan["contrast"], "k-", lw=1, label="windowed scan")
+    if cand is not None and cand.size:
+        a1.plot(cand["angle_deg"], cand["contrast"], "s", color="tab:blue", ms=4, label="admissible (periodic)")
+        for row in cand:
+            a1.annotate(f"({int(row['p'])},{int(row['q'])})", (row["angle_deg"], row["contrast"]), fontsize=6,
+                        textcoords="offset points", xytext=(2, 3))
+    if bands and bands.get("angle_deg") is not None:
+        a1.axvline(bands["angle_deg"], color="tab:red", lw=0.8, ls="--", label="measured")
+    a1.set_xlabel("band angle to the horizontal (deg)")
+    a1.set_ylabel("contrast (adjusted $\\eta^2$)")
+    a1.set_xlim(0, 180)
+    a1.legend(fontsize=7)
+    if prof is not None and prof.size:
+        fam0 = prof[prof["family"] == 0]
+        a2.plot(fam0["w"], fam0["mean"], ".", color="0.6", ms=3, label="bin mean")
+        a2.plot(fam0["w"], fam0["smooth"], "k-", lw=1.2, label="smoothed")
+        inb = fam0["in_band"] > 0
+        dw = np.diff(fam0["w"]).mean() if len(fam0) > 1 else 1.0
+        starts = np.nonzero(inb & ~np.roll(inb, 1))[0]
+        for k, s0 in enumerate(starts):
+            e = s0
+            while inb[(e + 1) % len(inb)] and e + 1 < s0 + len(inb):
+                e += 1
+            for a_, b_ in ((s0, e), (s0 - len(inb), e - len(inb))) if e >= len(inb) else ((s0, e),):
+                a2.axvspan(fam0["w"][0] + (a_ - 0.5) * dw, fam0["w"][0] + (b_ + 0.5) * dw, color="tab:red",
+                           alpha=0.15, label="band (FWHM)" if k == 0 else None)
+        a2.set_xlim(0, fam0["w"][-1] + 0.5 * dw)
+        a2.set_xlabel("w along the band normal")
+        a2.set_ylabel(r"$\varepsilon_q$")
+        a3 = a2.twinx()
+        # Broken share over about 2 <d>, periodic along the normal.
+        k = max(1, int(round(2.0 / max(dw, 1e-9))))
+        nb_, bo_ = fam0["broken"], fam0["bonds"]
+        ker = np.ones(k)
+        wrap = lambda v: np.convolve(np.concatenate([v[-k:], v, v[:k]]), ker, mode="same")[k:-k]
+        sm = wrap(nb_) / np.maximum(wrap(bo_), 1)
+        a3.plot(fam0["w"], sm, "-", color=ORANGE, lw=1, label="broken bond share")
+        a3.set_ylabel("share of bonds broken", color=(0.8, 0.4, 0))
+        a2.legend(fontsize=7, loc="upper left")
+    fams = (bands or {}).get("families") or []
+    a2.set_title(", ".join(f"({f['direction'][0]},{f['direction'][1]}): {f['count']} band(s), "
+                           f"{f['width_d']:.1f} <d>" for f in fams) or "no band found", fontsize=8)
+    fig.suptitle(f"{st.label}: band detection on $\\varepsilon_q$", fontsize=9)
+    save(fig, "bands")
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("run")
+    ap.add_argument("--pdf", action="store_true", help="also write PDF")
+    ap.add_argument("--svg", action="store_true", help="also write SVG")
+    ap.add_argument("--no-analyze", action="store_true", help="do not run dem-analyze first")
+    ap.add_argument("--state", help="state of the strain map, zoom and fluctuations (default final, else the last)")
+    a = ap.parse_args(argv)
+    run = a.run
+    if not os.path.isdir(run):
+        print(f"figures: {run}: not a folder", file=sys.stderr)
         return 2
-    run = sys.argv[1]
-    pdf = "--pdf" in sys.argv
+    if not a.no_analyze:
+        run_analyzer(run, a.state)
     out = os.path.join(run, "figures")
     os.makedirs(out, exist_ok=True)
-    state = os.path.join(run, "state")
-    labels = sorted(d for d in os.listdir(state) if not d.startswith(".")) if os.path.isdir(state) else []
-    snaps = []
-    for lab in labels:
-        meta = read_meta(os.path.join(state, lab, "meta.toml"))
-        if lab != "iso" and meta.get("stage", "").strip('"') == "biaxial":
-            h, href = matrix(meta["h"]), matrix(meta["h_ref"])
-            snaps.append((lab, 1 - h[0, 0] / href[0, 0]))
-    stress_strain(run, out, snaps, pdf)
-    for lab in labels:
-        force_chains(os.path.join(state, lab), out, lab, pdf)
-    if "iso" in labels:
-        diameters(os.path.join(state, "iso"), out, pdf)
-    print(f"figures written to {out}")
+    save = Saver(out, (["pdf"] if a.pdf else []) + (["svg"] if a.svg else []))
+    states = states_of(run)
+    marks = marked(states)
+    fig6_left(run, marks, save)
+    if not states:
+        print(f"figures: {run}: no state/ snapshots", file=sys.stderr)
+        return 1
+    fig5(run, states, save)
+    fig7(marks, save)
+    target = next((s for s in states if s.label == (a.state or "final")), states[-1])
+    mean_d = float(np.mean(2 * target.particles["r"]))
+    bands_path = os.path.join(target.adir, "bands.json")
+    bands = json.load(open(bands_path)) if os.path.exists(bands_path) else None
+    fig6_right(target, save, bands)
+    fig8(target, bands, save, mean_d)
+    fig9(target, save, mean_d)
+    fig_bands(target, bands, save)
+    print(f"figures: {len(save.written)} files in {out}")
     return 0
 
 

@@ -8,10 +8,74 @@ set(DEM_TEST_SOURCES
   test_normal_impact.cpp
   test_tangential.cpp
   test_cohesion.cpp
-  test_energy.cpp
+  test_neighbor_list.cpp
+  test_stress.cpp
+  test_integrator_order.cpp
 )
 add_executable(dem_physics_tests ${DEM_TEST_SOURCES})
 target_link_libraries(dem_physics_tests PRIVATE dem_kernels GTest::gtest)
+# OMP_WAIT_POLICY=passive: the kernels of one step are tiny, and with the default
+# (active) policy a spinning OpenMP worker on a shared 2-core machine slows the tests
+# down by one to two orders of magnitude whenever another process holds a core.
 gtest_discover_tests(dem_physics_tests
   DISCOVERY_TIMEOUT 60
-  PROPERTIES ENVIRONMENT "OMP_PROC_BIND=false")
+  NO_PRETTY_VALUES
+  PROPERTIES ENVIRONMENT "OMP_PROC_BIND=false;OMP_WAIT_POLICY=passive")
+
+# Long conservation runs (1e5 steps of a 196-disk packing). Their cost is a dozen tiny
+# kernels per step, so a second OpenMP thread only adds barrier waits, and on a busy
+# 2-core machine those waits make the run 10-100 times slower. They run on one
+# thread; thread-count independence of the kernels is checked separately
+# (trajectory_omp_1_vs_2_threads) and by every other test, which runs on the
+# inherited OMP_NUM_THREADS.
+add_executable(dem_conservation_tests main.cpp test_energy.cpp)
+target_link_libraries(dem_conservation_tests PRIVATE dem_kernels GTest::gtest)
+gtest_discover_tests(dem_conservation_tests
+  DISCOVERY_TIMEOUT 60
+  PROPERTIES ENVIRONMENT "OMP_PROC_BIND=false;OMP_NUM_THREADS=1" TIMEOUT 120)
+
+# Fixed, seeded scenario that dumps its final state, and the comparison tool.
+add_executable(dem_trajectory trajectory_dump.cpp)
+target_link_libraries(dem_trajectory PRIVATE dem_kernels)
+set_target_properties(dem_trajectory PROPERTIES OUTPUT_NAME dem-trajectory)
+add_executable(dem_trajectory_compare compare_trajectories.cpp)
+set_target_properties(dem_trajectory_compare PROPERTIES OUTPUT_NAME dem-trajectory-compare)
+
+# Tolerance of the trajectory comparisons, relative to each column's largest value.
+# The kernels sum the contact stress in a reduction whose order depends on the thread
+# count (and backend); the stress drives the stress-controlled cell, so the two runs
+# differ from the first step at round-off (1e-16) and the dense, frictional packing
+# amplifies that difference. Over the 2000 steps of the scenario the measured growth
+# leaves the difference many orders below 1e-8, while any real discrepancy (a race,
+# a missed pair, a wrong history transfer) changes forces at O(1).
+set(DEM_TRAJECTORY_TOL 1e-8)
+
+add_test(NAME trajectory_omp_1_vs_2_threads
+  COMMAND ${CMAKE_COMMAND}
+    -DEXE_A=$<TARGET_FILE:dem_trajectory> -DENV_A=OMP_NUM_THREADS=1
+    -DEXE_B=$<TARGET_FILE:dem_trajectory> -DENV_B=OMP_NUM_THREADS=2
+    -DCOMPARE=$<TARGET_FILE:dem_trajectory_compare> -DTOL=${DEM_TRAJECTORY_TOL}
+    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/trajectory_1_vs_2
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_trajectories.cmake)
+set_tests_properties(trajectory_omp_1_vs_2_threads PROPERTIES
+  ENVIRONMENT "OMP_WAIT_POLICY=passive" TIMEOUT 120)
+
+if(DEM_SERIAL_BUILD_DIR)
+  add_test(NAME trajectory_serial_vs_this_build
+    COMMAND ${CMAKE_COMMAND}
+      -DEXE_A=${DEM_SERIAL_BUILD_DIR}/tests/dem-trajectory -DENV_A=OMP_NUM_THREADS=1
+      -DEXE_B=$<TARGET_FILE:dem_trajectory> -DENV_B=OMP_NUM_THREADS=2
+      -DCOMPARE=$<TARGET_FILE:dem_trajectory_compare> -DTOL=${DEM_TRAJECTORY_TOL}
+      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/trajectory_serial_vs_this
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_trajectories.cmake)
+  set_tests_properties(trajectory_serial_vs_this_build PROPERTIES
+    ENVIRONMENT "OMP_WAIT_POLICY=passive" TIMEOUT 120)
+endif()
+
+# Test directories of other parts of the project (present in some checkouts).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/analysis/CMakeLists.txt AND TARGET dem_analysis)
+  add_subdirectory(analysis)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/app/CMakeLists.txt)
+  add_subdirectory(app)
+endif()

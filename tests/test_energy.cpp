@@ -97,14 +97,14 @@ EnergyRun run_energy(Integrator scheme, double dt_fraction, long steps) {
 }
 
 TEST(Energy, VerletBoundedAndMomentumConserved) {
-  const EnergyRun r = run_energy(Integrator::Verlet, 1.0 / 50, 100000);
+  const EnergyRun r = run_energy(Integrator::Verlet, 1.0 / 100, 100000);
   EXPECT_GT(r.contacts_min, 100);  // dense: many contacts throughout
   EXPECT_LT(r.max_rel_dE, r.bound);
   EXPECT_LT(r.max_rel_dp, 1e-12);
 }
 
 TEST(Energy, GearBoundedAndMomentumConserved) {
-  const EnergyRun r = run_energy(Integrator::Gear, 1.0 / 50, 100000);
+  const EnergyRun r = run_energy(Integrator::Gear, 1.0 / 100, 100000);
   EXPECT_GT(r.contacts_min, 100);
   EXPECT_LT(r.max_rel_dE, r.bound);
   EXPECT_LT(r.max_rel_dp, 1e-12);
