@@ -6,16 +6,17 @@ namespace dem {
 
 using Range = Kokkos::RangePolicy<ExecSpace>;
 
-void advance_particles(Integrator scheme, Particles& p, real dt, bool rotation) {
-  auto s = p.s; auto v = p.v; auto a = p.a; auto b = p.b;
+real advance_particles(Integrator scheme, Particles& p, real dt, bool rotation, const Mat2& h) {
+  auto s = p.s; auto v = p.v; auto a = p.a; auto b = p.b; auto sr = p.s_ref;
   auto th = p.theta; auto om = p.omega; auto al = p.alpha; auto al3 = p.alpha3;
-  if (scheme == Integrator::Gear) {
-    Kokkos::parallel_for("dem::gear_predict", Range(0, p.n), KOKKOS_LAMBDA(int i) {
+  const bool gear = scheme == Integrator::Gear;
+  real d2max = 0;
+  Kokkos::parallel_reduce(gear ? "dem::gear_predict" : "dem::verlet_kick_drift", Range(0, p.n),
+                          KOKKOS_LAMBDA(int i, real& m) {
+    if (gear) {
       for (int d = 0; d < 2; ++d) Gear::predict(s(i, d), v(i, d), a(i, d), b(i, d), dt);
       if (rotation) Gear::predict(th(i), om(i), al(i), al3(i), dt);
-    });
-  } else {
-    Kokkos::parallel_for("dem::verlet_kick_drift", Range(0, p.n), KOKKOS_LAMBDA(int i) {
+    } else {
       for (int d = 0; d < 2; ++d) {
         v(i, d) += dt / 2 * a(i, d);
         s(i, d) += dt * v(i, d);
@@ -24,8 +25,11 @@ void advance_particles(Integrator scheme, Particles& p, real dt, bool rotation) 
         om(i) += dt / 2 * al(i);
         th(i) += dt * om(i);
       }
-    });
-  }
+    }
+    const Vec2 u = h * min_image(Vec2{s(i, 0) - sr(i, 0), s(i, 1) - sr(i, 1)});
+    m = dem::max(m, dot(u, u));
+  }, Kokkos::Max<real>(d2max));
+  return d2max;
 }
 
 void complete_particles(Integrator scheme, Particles& p, const Cell& cell, real dt, bool rotation) {

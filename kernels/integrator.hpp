@@ -13,8 +13,10 @@ namespace dem {
 
 enum class Integrator { Gear, Verlet };
 
-// Before the force evaluation.
-void advance_particles(Integrator scheme, Particles& p, real dt, bool rotation);
+// Before the force evaluation. Returns the largest squared real displacement
+// |h (s - s_ref)|^2 since the last neighbour build (h: the cell after its own advance),
+// so the rebuild check needs no pass of its own.
+real advance_particles(Integrator scheme, Particles& p, real dt, bool rotation, const Mat2& h);
 void advance_cell(Integrator scheme, Cell& cell, real dt);
 // After the force evaluation (p.force, p.torque and the measured stress are current).
 void complete_particles(Integrator scheme, Particles& p, const Cell& cell, real dt, bool rotation);

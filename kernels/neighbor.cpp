@@ -133,6 +133,11 @@ bool needs_rebuild(const NeighborList& nl, const Particles& p, const Cell& cell)
                             m = dem::max(m, dot(d, d));
                           },
                           Kokkos::Max<real>(d2max));
+  return skin_exhausted(nl, cell, d2max);
+}
+
+bool skin_exhausted(const NeighborList& nl, const Cell& cell, real d2max) {
+  if (nl.builds == 0) return true;
   // Distances scale by at most (1 + eps) with eps the norm of (h - h_ref) h_ref^-1.
   const Mat2 e = (cell.h - nl.h_ref) * nl.h_ref.inverse();
   const real eps = std::sqrt(e.xx * e.xx + e.xy * e.xy + e.yx * e.yx + e.yy * e.yy);

@@ -6,8 +6,8 @@ namespace dem {
 
 using Range = Kokkos::RangePolicy<ExecSpace>;
 
-void Simulation::evaluate_forces(real dt_history) {
-  if (needs_rebuild(nl, p, cell))
+void Simulation::evaluate_forces(real dt_history, real d2max) {
+  if (d2max < 0 ? needs_rebuild(nl, p, cell) : skin_exhausted(nl, cell, d2max))
     build_neighbors(nl, p, cell, sort_every > 0 && nl.builds % sort_every == 0);
   last = compute_forces(model, contact, p, nl, cell, dt_history);
   bonds_broken += last.broken;
@@ -15,7 +15,7 @@ void Simulation::evaluate_forces(real dt_history) {
 
 void Simulation::initialize() {
   nl.builds = 0;
-  evaluate_forces(0);
+  evaluate_forces(0, -1);
   const Mat2 hi = cell.h.inverse();
   auto a = p.a; auto f = p.force; auto m = p.mass; auto al = p.alpha; auto tq = p.torque; auto J = p.inertia;
   const bool rot = rotates();
@@ -29,9 +29,9 @@ void Simulation::initialize() {
 }
 
 void Simulation::step() {
-  advance_particles(scheme, p, dt, rotates());
   advance_cell(scheme, cell, dt);
-  evaluate_forces(dt);
+  const real d2max = advance_particles(scheme, p, dt, rotates(), cell.h);
+  evaluate_forces(dt, d2max);
   complete_particles(scheme, p, cell, dt, rotates());
   complete_cell(scheme, cell, last.stress(), dt);
   ++steps;

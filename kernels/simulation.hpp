@@ -35,7 +35,8 @@ class Simulation {
   bool rotates() const { return model.rotation && model.friction; }
 
  private:
-  void evaluate_forces(real dt_history);
+  // d2max: largest squared displacement since the neighbour build (< 0: compute it).
+  void evaluate_forces(real dt_history, real d2max);
 };
 
 }  // namespace dem
