@@ -18,10 +18,15 @@ std::string state_dir() {
   return s;
 }
 
-// One system per tiling factor, built on first use and reused.
-dem::Simulation& system(int k) {
+// One system per tiling factor, built on first use and reused; cleared before
+// Kokkos::finalize so that no View outlives it.
+std::map<int, std::unique_ptr<dem::Simulation>>& systems() {
   static std::map<int, std::unique_ptr<dem::Simulation>> cache;
-  auto& p = cache[k];
+  return cache;
+}
+
+dem::Simulation& system(int k) {
+  auto& p = systems()[k];
   if (!p) {
     p = std::make_unique<dem::Simulation>();
     perf::make_tiled(state_dir(), k, *p);
@@ -126,6 +131,7 @@ int main(int argc, char** argv) {
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv)) rc = 1;
     else benchmark::RunSpecifiedBenchmarks();
+    systems().clear();
   }
   Kokkos::finalize();
   return rc;
