@@ -568,6 +568,9 @@ def main(argv=None):
     mean_d = float(np.mean(2 * target.particles["r"]))
     bands_path = os.path.join(target.adir, "bands.json")
     bands = json.load(open(bands_path)) if os.path.exists(bands_path) else None
+    if target.fields is None:
+        print(f"figures: no {target.adir}: strain map, band zoom and band detection skipped "
+              "(run dem-analyze)", file=sys.stderr)
     fig6_right(target, save, bands)
     fig8(target, bands, save, mean_d)
     fig9(target, save, mean_d)

@@ -12,6 +12,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <ostream>
 #include <string>
 
 #include "helpers.hpp"
@@ -86,6 +87,11 @@ struct ImpactCase {
   double zeta, r1, r2;
   Integrator scheme;
 };
+
+// Short gtest printout of a case (instead of a byte dump).
+void PrintTo(const ImpactCase& c, std::ostream* os) {
+  *os << (c.scheme == Integrator::Gear ? "Gear" : "Verlet") << " zeta=" << c.zeta << " r=" << c.r1 << "," << c.r2;
+}
 
 class NormalImpact : public ::testing::TestWithParam<ImpactCase> {};
 

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <ostream>
 #include <string>
 
 #include "helpers.hpp"
@@ -291,6 +292,8 @@ struct Crossing {
   const char* name;
   double x0, y0, vx, vy;
 };
+
+void PrintTo(const Crossing& c, std::ostream* os) { *os << c.name; }
 
 class TangentialCrossing : public TangentialHistory, public ::testing::WithParamInterface<Crossing> {};
 

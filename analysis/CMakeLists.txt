@@ -1,0 +1,35 @@
+# Analysis of dem-biaxial run folders (host C++, no Kokkos): displacement fluctuation,
+# local strain, shear bands, fabric, broken bonds, VTK export. docs/analysis.md.
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(tomlplusplus REQUIRED)
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+
+add_library(dem_analysis STATIC
+  json.cpp
+  files.cpp
+  snapshot.cpp
+  fluctuation.cpp
+  pairs.cpp
+  local_strain.cpp
+  directions.cpp
+  profile.cpp
+  bands.cpp
+  bonds.cpp
+  cracks.cpp
+  chains.cpp
+  scan.cpp
+  fabric.cpp
+  vtk.cpp
+  tables.cpp
+  report.cpp
+  outputs.cpp
+  analyze.cpp
+)
+target_include_directories(dem_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_features(dem_analysis PUBLIC cxx_std_17)
+target_link_libraries(dem_analysis PUBLIC Eigen3::Eigen PRIVATE tomlplusplus::tomlplusplus fmt::fmt)
+
+add_executable(dem_analyze main.cpp)
+set_target_properties(dem_analyze PROPERTIES OUTPUT_NAME dem-analyze)
+target_link_libraries(dem_analyze PRIVATE dem_analysis CLI11::CLI11)

@@ -1,0 +1,157 @@
+#include "report.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "tables.hpp"
+
+namespace analysis {
+
+namespace {
+
+Json vec2(const Vec2& v) {
+  Json a = Json::array();
+  a.push_back(v.x());
+  a.push_back(v.y());
+  return a;
+}
+
+Json family_json(const Family& f, double mean_d) {
+  Json o = Json::object();
+  Json pq = Json::array();
+  pq.push_back(f.dir().p);
+  pq.push_back(f.dir().q);
+  o.set("direction", pq);
+  o.set("angle_deg", f.measured_angle_deg);
+  o.set("admissible_angle_deg", f.dir().angle_deg);
+  o.set("period_d", f.dir().period / mean_d);
+  o.set("normal", vec2(f.dir().normal));
+  o.set("contrast", f.profile.contrast);
+  o.set("count", int(f.bands.size()));
+  double w = 0;
+  Json bands = Json::array();
+  for (const auto& b : f.bands) {
+    Json bo = Json::object();
+    bo.set("center_w", b.center_w);
+    bo.set("left_w", b.left_w);
+    bo.set("right_w", b.right_w);
+    bo.set("width_d", b.width / mean_d);
+    bo.set("height", b.height);
+    bands.push_back(bo);
+    w += b.width;
+  }
+  o.set("width_d", f.bands.empty() ? std::numeric_limits<double>::quiet_NaN() : w / f.bands.size() / mean_d);
+  o.set("area_fraction", f.area_fraction());
+  o.set("bands", bands);
+  return o;
+}
+
+}  // namespace
+
+Json bands_json(const BandResult& r, double mean_d, const CrackStats& cr, bool from_bonds) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  Json o = Json::object();
+  const Family* f = r.families.empty() ? nullptr : &r.families.front();
+  o.set("count", f ? int(f->bands.size()) : 0);
+  int total = 0;
+  for (const auto& fam : r.families) total += int(fam.bands.size());
+  o.set("count_total", total);
+  o.set("families_found", int(r.families.size()));
+  o.set("angle_deg", f ? f->measured_angle_deg : nan);
+  o.set("admissible_angle_deg", f ? f->dir().angle_deg : nan);
+  if (f) {
+    Json pq = Json::array();
+    pq.push_back(f->dir().p);
+    pq.push_back(f->dir().q);
+    o.set("direction", pq);
+  }
+  double w = 0;
+  if (f) for (const auto& b : f->bands) w += b.width;
+  o.set("width_d", f ? w / f->bands.size() / mean_d : nan);
+  o.set("period_d", f ? f->dir().period / mean_d : nan);
+  o.set("contrast", f ? f->profile.contrast : nan);
+  o.set("scan_best_angle_deg", r.scan.best());
+  o.set("area_fraction", r.area_fraction());
+  o.set("broken_source", from_bonds ? "bonds of the iso state" : "non-cohesive contacts");
+  o.set("broken_total", cr.broken);
+  o.set("broken_inside", cr.broken_inside);
+  o.set("broken_fraction_inside", cr.broken_fraction_inside());
+  o.set("broken_enrichment", cr.enrichment());
+  o.set("broken_share_inside", cr.broken_share_inside());
+  o.set("broken_share_outside", cr.broken_share_outside());
+  Json fams = Json::array();
+  for (const auto& fam : r.families) fams.push_back(family_json(fam, mean_d));
+  o.set("families", fams);
+  return o;
+}
+
+Json fabric_json(const Fabric& f) {
+  Json o = Json::object();
+  o.set("contacts", f.contacts);
+  Json phi = Json::array();
+  phi.push_back(f.phi(0, 0)); phi.push_back(f.phi(0, 1)); phi.push_back(f.phi(1, 0)); phi.push_back(f.phi(1, 1));
+  o.set("phi", phi);
+  o.set("anisotropy", f.anisotropy);
+  o.set("major_angle_deg", f.major_angle_deg);
+  return o;
+}
+
+Json sizes_json(const SizeStats& s) {
+  Json o = Json::object();
+  o.set("d_min", s.d_min);
+  o.set("d_max", s.d_max);
+  o.set("d_mean", s.d_mean);
+  o.set("d_std", s.d_std);
+  o.set("d_max_over_d_min", s.d_min > 0 ? s.d_max / s.d_min : std::numeric_limits<double>::quiet_NaN());
+  return o;
+}
+
+std::string profile_csv(const BandResult& r, const std::vector<Vec2>& broken_where, const std::vector<Vec2>& bond_where) {
+  std::vector<double> fam, w, phi, cnt, mean, smooth, in, nb, nbroken;
+  for (size_t k = 0; k < r.families.size(); ++k) {
+    const Family& f = r.families[k];
+    const Profile& pr = f.profile;
+    const size_t n = pr.smooth.size();
+    std::vector<double> bb(n, 0), bo(n, 0);
+    auto bin_of = [&](const Vec2& s) { return std::min(n - 1, size_t(f.dir().phi(s) * double(n))); };
+    for (const auto& s : broken_where) bb[bin_of(s)] += 1;
+    for (const auto& s : bond_where) bo[bin_of(s)] += 1;
+    for (size_t b = 0; b < n; ++b) {
+      fam.push_back(double(k));
+      w.push_back(pr.w(b));
+      phi.push_back(pr.w(b) / f.dir().period);
+      cnt.push_back(pr.count[b]);
+      mean.push_back(pr.mean[b]);
+      smooth.push_back(pr.smooth[b]);
+      bool inside = false;
+      for (const auto& band : f.bands) inside = inside || band.contains(pr.w(b), f.dir().period);
+      in.push_back(inside);
+      nb.push_back(bo[b]);
+      nbroken.push_back(bb[b]);
+    }
+  }
+  CsvTable t("band profiles along the normal of each family (w real distance, phi = w / period); "
+             "mean and smooth of the band field; bonds and broken bonds per bin");
+  t.add("family", fam, true).add("w", w).add("phi", phi).add("count", cnt, true).add("mean", mean)
+      .add("smooth", smooth).add("in_band", in, true).add("bonds", nb, true).add("broken", nbroken, true);
+  return t.str();
+}
+
+std::string scan_csv(const BandResult& r) {
+  CsvTable t("orientation scan: mean windowed contrast of the band field against the band angle to the horizontal");
+  t.add("angle_deg", r.scan.angle_deg).add("contrast", r.scan.contrast);
+  return t.str();
+}
+
+std::string candidates_csv(const BandResult& r) {
+  std::vector<double> p, q, a, per, c;
+  for (const auto& pr : r.candidates) {
+    p.push_back(pr.dir.p); q.push_back(pr.dir.q); a.push_back(pr.dir.angle_deg);
+    per.push_back(pr.dir.period); c.push_back(pr.contrast);
+  }
+  CsvTable t("admissible band directions h (p, q): angle to the horizontal, period (real), periodic contrast");
+  t.add("p", p, true).add("q", q, true).add("angle_deg", a).add("period", per).add("contrast", c);
+  return t.str();
+}
+
+}  // namespace analysis

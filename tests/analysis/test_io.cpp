@@ -1,0 +1,202 @@
+// I/O: JSON merge keeps other keys, state folders read back, VTK segments across the
+// boundary, and dem-analyze end to end on a constructed run folder with a known band.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <cstring>
+#include <random>
+
+#include "analyze.hpp"
+#include "chains.hpp"
+#include "construct.hpp"
+#include "files.hpp"
+#include "json.hpp"
+#include "pairs.hpp"
+#include "tables.hpp"
+#include "vtk.hpp"
+
+namespace analysis {
+namespace {
+
+std::string temp_dir(const std::string& name) {
+  const auto d = std::filesystem::temp_directory_path() / ("dem-analysis-test-" + name + "-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d.string();
+}
+
+TEST(Json, ParseMergeDumpKeepsOtherValues) {
+  const std::string text =
+      R"({"a" : 0.10000000000000001, "s" : "x\"y\\z\u00e9", "n" : null, "t" : true,)"
+      R"( "arr" : [1, -2.5e-3, {"k": []}], "obj" : {"z": 1, "y": {}}})";
+  Json j = Json::parse(text);
+  ASSERT_TRUE(j.is_object());
+  EXPECT_EQ(j.find("s")->string(), "x\"y\\z\xc3\xa9");
+  j.set("obj", Json(2.5));
+  j.set("new", Json(std::nan("")));
+  const Json k = Json::parse(j.dump());
+  EXPECT_EQ(k.items().size(), 7u);
+  EXPECT_EQ(k.items()[0].first, "a");
+  EXPECT_NE(j.dump().find("0.10000000000000001"), std::string::npos);  // number text kept
+  EXPECT_EQ(k.find("obj")->number(), 2.5);
+  EXPECT_EQ(k.find("new")->type(), Json::Type::Null);
+  EXPECT_EQ(k.find("arr")->at(2).find("k")->size(), 0u);
+  EXPECT_EQ(k.find("s")->string(), j.find("s")->string());
+  EXPECT_THROW(Json::parse("{\"a\": 1,}"), std::runtime_error);
+  EXPECT_THROW(Json::parse("[1 2]"), std::runtime_error);
+}
+
+TEST(Io, StateFolderRoundTrip) {
+  Mat2 h;
+  h << 12, 1, 0, 10;
+  Snapshot sn = test::grid_assembly(h, 12, 10, 0.2, 8);
+  sn.label = "eps01.00";
+  sn.step = 42;
+  std::reverse(sn.p.begin(), sn.p.end());  // the app writes in storage order, not by gid
+  Contact c;
+  c.i = 3; c.j = 17; c.l = Vec2(0.9, -0.1); c.fel = 2.5; c.cohesive = true;
+  sn.c.push_back(c);
+  const std::string d = temp_dir("roundtrip");
+  test::write_state(d + "/state/eps01.00", sn);
+  sn.step = 7;
+  test::write_state(d + "/state/iso", sn);
+  const Snapshot r = read_snapshot(d + "/state/eps01.00");
+  ASSERT_EQ(r.n(), 120);
+  for (int g = 0; g < r.n(); ++g) EXPECT_EQ(r.p[size_t(g)].gid, g);
+  const Particle& q = sn.p.back();  // gid 0
+  EXPECT_EQ((r.p[0].s - q.s).norm(), 0);
+  EXPECT_EQ(r.p[0].im, q.im);
+  EXPECT_EQ(r.h, h);
+  EXPECT_EQ(r.step, 42);
+  ASSERT_EQ(r.c.size(), 1u);
+  EXPECT_EQ(r.c[0].j, 17);
+  EXPECT_TRUE(r.c[0].cohesive);
+  EXPECT_EQ(list_states(d), (std::vector<std::string>{"iso", "eps01.00"}));
+  std::filesystem::remove_all(d);
+}
+
+std::string base64_decode(const std::string& s) {
+  std::string out;
+  unsigned v = 0;
+  int bits = 0;
+  for (char c : s) {
+    int d = c >= 'A' && c <= 'Z' ? c - 'A' : c >= 'a' && c <= 'z' ? c - 'a' + 26 : c >= '0' && c <= '9' ? c - '0' + 52
+          : c == '+' ? 62 : c == '/' ? 63 : -1;
+    if (d < 0) continue;  // whitespace and padding
+    v = (v << 6) | unsigned(d);
+    bits += 6;
+    if (bits >= 8) { bits -= 8; out += char((v >> bits) & 0xFF); }
+  }
+  return out;
+}
+
+TEST(Vtk, ContactAcrossTheBoundaryIsDrawnOnBothSides) {
+  Mat2 h;
+  h << 10, 0, 0, 8;
+  Snapshot sn;
+  sn.h = sn.h_ref = h;
+  for (auto x : {Vec2(0.2, 4), Vec2(9.5, 4.1), Vec2(5, 5), Vec2(5.9, 5)}) {
+    Particle p;
+    p.gid = sn.n();
+    p.x = x;
+    p.s = h.inverse() * x;
+    sn.p.push_back(p);
+  }
+  Contact across, inside;
+  across.i = 0; across.j = 1; across.xi = sn.p[0].x; across.l = Vec2(-0.7, 0.1);
+  inside.i = 2; inside.j = 3; inside.xi = sn.p[2].x; inside.l = Vec2(0.9, 0);
+  sn.c = {across, inside};
+  const auto seg = contact_segments(sn);
+  ASSERT_EQ(seg.size(), 3u);
+  EXPECT_NEAR((seg[0].b - Vec2(-0.5, 4.1)).norm(), 0, 1e-12);  // i to the image of j
+  EXPECT_TRUE(seg[1].copy);
+  EXPECT_NEAR((seg[1].a - Vec2(10.2, 4.0)).norm(), 0, 1e-12);  // image of i to j
+  EXPECT_NEAR((seg[1].b - sn.p[1].x).norm(), 0, 1e-12);
+  EXPECT_FALSE(seg[2].copy);
+  const std::string v = vtp_segments(seg, {VtkArray::scalar("f_el", {1, 1, 2})});
+  EXPECT_NE(v.find("NumberOfPoints=\"6\""), std::string::npos);
+  EXPECT_NE(v.find("NumberOfLines=\"3\""), std::string::npos);
+  // Inline binary arrays: decode the radius array back (NaN included).
+  const std::string pv = vtp_points({Vec2(1, 2), Vec2(3, 4)}, {VtkArray::scalar("radius", {0.5, std::nan("")})});
+  const size_t at = pv.find("Name=\"radius\"");
+  ASSERT_NE(at, std::string::npos);
+  const size_t b0 = pv.find('>', at) + 1, b1 = pv.find('<', b0);
+  const std::string raw = base64_decode(pv.substr(b0, b1 - b0));
+  ASSERT_EQ(raw.size(), 4u + 16u);
+  uint32_t nbytes;
+  double vals[2];
+  std::memcpy(&nbytes, raw.data(), 4);
+  std::memcpy(vals, raw.data() + 4, 16);
+  EXPECT_EQ(nbytes, 16u);
+  EXPECT_EQ(vals[0], 0.5);
+  EXPECT_TRUE(std::isnan(vals[1]));
+  const std::string p = pvd({{0.01, 1, "a.vtp", "contacts"}});
+  EXPECT_NE(p.find("part=\"1\""), std::string::npos);
+  EXPECT_NE(CsvTable().add("x", {std::nan(""), 2}).str().find("nan\n2\n"), std::string::npos);
+}
+
+// A run folder with an iso state and a final state sheared in one band along (1, -1).
+TEST(Analyze, RunFolderEndToEnd) {
+  Mat2 h;
+  h << 40, 0, 0, 50;
+  Snapshot iso = test::grid_assembly(h, 40, 50, 0.2, 31);
+  iso.label = "iso";
+  std::vector<double> r;
+  for (const auto& p : iso.p) r.push_back(p.r);
+  const Config ref = reference_config(iso);
+  for (const auto& pr : find_pairs(ref, r, 0.1)) {
+    Contact c;
+    c.i = pr.i; c.j = pr.j; c.cohesive = true; c.xi = iso.p[size_t(pr.i)].x; c.l = ref.branch(pr.i, pr.j, pr.k);
+    iso.c.push_back(c);
+  }
+  Snapshot fin = iso;
+  fin.label = "final";
+  fin.step = 1000;
+  const Direction d = make_direction(h, 1, -1);
+  Mat2 F;
+  F << 0.97, 0, 0, 1.02;
+  test::apply_slips(fin, {{d, {9}, 5, 0.35}}, F, 0.02, 5);
+  // Bonds inside the band break (they are no longer listed).
+  fin.c.clear();
+  const Config cur = current_config(fin);
+  for (const auto& c : iso.c) {
+    const Vec2 mid = 0.5 * (ref.su[size_t(c.i)] + ref.su[size_t(c.j)] + pair_shift(ref, c.i, c.j).cast<double>());
+    const double w = d.phi(mid) * d.period;
+    if (w > 9 && w < 14) continue;
+    Contact k = c;
+    k.xi = fin.p[size_t(c.i)].x;
+    k.l = cur.branch(c.i, c.j, pair_shift(ref, c.i, c.j));
+    fin.c.push_back(k);
+  }
+  const std::string dir = temp_dir("run");
+  test::write_state(dir + "/state/iso", iso);
+  test::write_state(dir + "/state/final", fin);
+  write_atomic(dir + "/summary.json", "{\"particles\" : 2000, \"peak\" : {\"eps11\" : 0.008}}\n");
+  AnalyzeOptions opt;
+  opt.quiet = true;
+  ASSERT_EQ(analyze_run(dir, opt), 0);
+  const Json s = Json::parse(read_text(dir + "/summary.json"));
+  EXPECT_EQ(s.find("particles")->number(), 2000);
+  EXPECT_EQ(s.find("peak")->find("eps11")->number(), 0.008);
+  const Json* b = s.find("bands");
+  ASSERT_TRUE(b && b->is_object());
+  EXPECT_EQ(b->find("count")->number(), 1);
+  const double expect = make_direction(fin.h, 1, -1).angle_deg;
+  EXPECT_NEAR(b->find("admissible_angle_deg")->number(), expect, 1e-9);
+  EXPECT_NEAR(b->find("angle_deg")->number(), expect, 3);
+  EXPECT_NEAR(b->find("width_d")->number(), 5 * make_direction(fin.h, 1, -1).period / d.period, 1.0);
+  EXPECT_GT(b->find("broken_fraction_inside")->number(), 0.9);
+  EXPECT_NEAR(s.find("fabric")->find("contacts")->number(), double(iso.c.size()), 0);
+  for (const char* f : {"analysis/final/particles.csv", "analysis/final/band_profile.csv", "analysis/states.csv",
+                        "analysis/orientation_iso.csv", "vtk/final_particles.vtp", "vtk/final_contacts.vtp",
+                        "vtk/series.pvd"})
+    EXPECT_TRUE(std::filesystem::exists(dir + "/" + f)) << f;
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace analysis

@@ -1,0 +1,141 @@
+// Bad scene input: every error names the file, the line and the key; the app exits
+// non-zero and writes nothing.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "scene.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct TempDir {
+  fs::path path;
+  TempDir() {
+    path = fs::temp_directory_path() / ("dem-scene-test-" + std::to_string(::getpid()) + "-" +
+                                        std::to_string(counter()++));
+    fs::create_directories(path);
+  }
+  ~TempDir() { fs::remove_all(path); }
+  static int& counter() { static int c = 0; return c; }
+  std::string write(const std::string& name, const std::string& text) const {
+    std::ofstream(path / name) << text;
+    return (path / name).string();
+  }
+};
+
+// Loads `text` as a scene and returns the error message ("" if it loaded).
+std::string error_of(const std::string& text, std::string* file = nullptr) {
+  TempDir d;
+  const std::string f = d.write("s.toml", text);
+  if (file) *file = f;
+  try {
+    app::load_scene(f);
+  } catch (const app::SceneError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+void expect_error(const std::string& text, int line, const std::string& key, const std::string& why) {
+  std::string file;
+  const std::string msg = error_of(text, &file);
+  ASSERT_FALSE(msg.empty()) << "accepted:\n" << text;
+  EXPECT_NE(msg.find(file + ":" + std::to_string(line) + ":"), std::string::npos) << msg;
+  EXPECT_NE(msg.find(key), std::string::npos) << msg;
+  EXPECT_NE(msg.find(why), std::string::npos) << msg;
+}
+
+}  // namespace
+
+TEST(Scene, DefaultsAndValuesLoad) {
+  TempDir d;
+  const auto f = d.write("ok.toml", "[sample]\nn = 400\nr_ratio = 2\n[biaxial]\ninertial_number = 1e-3\nsnapshots = [0.01, 0.02]\n");
+  const app::Scene s = app::load_scene(f);
+  EXPECT_EQ(s.n, 400);
+  EXPECT_DOUBLE_EQ(s.r_ratio, 2.0);
+  EXPECT_DOUBLE_EQ(s.inertial_number, 1e-3);
+  ASSERT_EQ(s.snapshots.size(), 2u);
+  EXPECT_DOUBLE_EQ(s.kappa, 1000.0);  // default
+}
+
+TEST(Scene, UnknownKey) { expect_error("[sample]\nn = 400\nradius = 3\n", 3, "[sample] radius", "unknown key"); }
+TEST(Scene, UnknownSection) { expect_error("\n[walls]\nk = 1\n", 2, "walls", "unknown"); }
+TEST(Scene, WrongType) { expect_error("[contact]\nkappa = \"stiff\"\n", 2, "[contact] kappa", "expected a number"); }
+TEST(Scene, IntegerExpected) { expect_error("[sample]\nn = 2.5\n", 2, "[sample] n", "expected an integer"); }
+TEST(Scene, NegativeStiffness) { expect_error("[contact]\n\nkappa = -5\n", 3, "[contact] kappa", "must be in"); }
+TEST(Scene, RadiusRatioBelowOne) { expect_error("[sample]\nr_ratio = 0.5\n", 2, "[sample] r_ratio", "must be in"); }
+TEST(Scene, InertialNumberNotPositive) {
+  expect_error("[biaxial]\ninertial_number = 0\n", 2, "[biaxial] inertial_number", "must be in (0");
+  expect_error("[biaxial]\ninertial_number = -1e-4\n", 2, "[biaxial] inertial_number", "must be in (0");
+}
+TEST(Scene, BadChoice) { expect_error("[numerics]\nintegrator = \"euler\"\n", 2, "[numerics] integrator", "must be one of"); }
+TEST(Scene, BadArrayEntry) { expect_error("[biaxial]\nsnapshots = [0.01, \"x\"]\n", 2, "[biaxial] snapshots", "expected numbers"); }
+TEST(Scene, SyntaxError) { expect_error("[sample]\nn = = 3\n", 2, "syntax error", ""); }
+
+TEST(Scene, MissingFile) {
+  try {
+    app::load_scene("/nonexistent/scene.toml");
+    FAIL() << "accepted a missing file";
+  } catch (const app::SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/scene.toml"), std::string::npos);
+  }
+}
+
+// The executable: exit status and nothing written.
+#ifdef DEM_BIAXIAL_EXE
+namespace {
+int run_app(const std::string& args) {
+  const std::string cmd = std::string(DEM_BIAXIAL_EXE) + " " + args + " --no-figures > /dev/null 2>&1";
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+}  // namespace
+
+TEST(App, BadSceneWritesNothing) {
+  TempDir d;
+  const auto f = d.write("bad.toml", "[contact]\nkappa = -1\n");
+  const auto out = d.path / "out";
+  EXPECT_EQ(run_app(f + " -o " + out.string()), 2);
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(App, MissingSceneFails) {
+  TempDir d;
+  const auto out = d.path / "out";
+  EXPECT_NE(run_app((d.path / "none.toml").string() + " -o " + out.string()), 0);
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(App, TooSmallCellRefused) {
+  TempDir d;
+  const auto f = d.write("small.toml", "[sample]\nn = 4\n");
+  const auto out = d.path / "out";
+  EXPECT_NE(run_app(f + " -o " + out.string()), 0);
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(App, UnwritableOutputFails) {
+  TempDir d;
+  const auto f = d.write("ok.toml", "[sample]\nn = 100\n[shake]\ntime = 0.1\n");
+  const auto blocker = d.write("file", "x");  // a regular file cannot hold an output folder
+  EXPECT_NE(run_app(f + " -o " + blocker + "/out"), 0);
+  EXPECT_TRUE(fs::is_regular_file(blocker));
+}
+
+TEST(App, HelpListsOptions) {
+  const std::string cmd = std::string(DEM_BIAXIAL_EXE) + " --help";
+  FILE* p = popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  std::string text;
+  char buf[256];
+  while (fgets(buf, sizeof buf, p)) text += buf;
+  EXPECT_EQ(pclose(p), 0);
+  for (const char* opt : {"--output", "--threads", "--no-figures", "scene"})
+    EXPECT_NE(text.find(opt), std::string::npos) << opt;
+}
+#endif

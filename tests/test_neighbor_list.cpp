@@ -1,0 +1,215 @@
+// The Verlet list equals an O(N^2) brute-force list over all periodic images:
+// pairs with |r_j + image - r_i| < r_i + r_j + skin, images h (a, b), a, b in -2..2,
+// compared as sets of global-id pairs, for polydisperse sets in square, elongated,
+// narrow (one bin across) and sheared cells, and again after the particles have moved
+// (some across the boundary) and the list was rebuilt with sort = true.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <ostream>
+#include <set>
+#include <stdexcept>
+#include <string>
+
+#include "helpers.hpp"
+
+using namespace dem;
+using namespace dem::test;
+
+namespace {
+
+std::set<GidPair> brute_force_pairs(const Snapshot& sn, const Mat2& h, double skin) {
+  std::set<GidPair> out;
+  const int n = int(sn.radius.size());
+  for (int a = 0; a < n; ++a)
+    for (int b = a + 1; b < n; ++b) {
+      const double rc = sn.radius[a] + sn.radius[b] + skin;
+      for (int ix = -2; ix <= 2; ++ix)
+        for (int iy = -2; iy <= 2; ++iy) {
+          const Vec2 ds = sn.s[b] + vec(ix, iy) - sn.s[a];
+          const Vec2 l = h * ds;
+          if (dot(l, l) < rc * rc) out.insert({a, b});
+        }
+    }
+  return out;
+}
+
+// Structural checks: each pair once with i < j, CSR offsets consistent with pair_i, the
+// transpose lists exactly the pairs of each second member, sorted.
+void check_structure(const NeighborList& nl, int n) {
+  auto off = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nl.offsets);
+  auto pi = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nl.pair_i);
+  auto pj = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nl.pair_j);
+  auto toff = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nl.t_offsets);
+  auto tp = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nl.t_pairs);
+  ASSERT_EQ(off(n), nl.n_pairs);
+  ASSERT_EQ(toff(n), nl.n_pairs);
+  for (int i = 0; i < n; ++i)
+    for (int k = off(i); k < off(i + 1); ++k) {
+      ASSERT_EQ(pi(k), i);
+      ASSERT_LT(pi(k), pj(k));
+    }
+  std::vector<int> seen(nl.n_pairs, 0);
+  for (int j = 0; j < n; ++j)
+    for (int q = toff(j); q < toff(j + 1); ++q) {
+      ASSERT_EQ(pj(tp(q)), j);
+      if (q > toff(j)) ASSERT_LT(tp(q - 1), tp(q));
+      ++seen[tp(q)];
+    }
+  for (int k = 0; k < nl.n_pairs; ++k) ASSERT_EQ(seen[k], 1);
+}
+
+void expect_equal_sets(const std::set<GidPair>& got, const std::set<GidPair>& ref) {
+  int missing = 0, extra = 0;
+  for (const auto& pr : ref)
+    if (!got.count(pr)) {
+      if (++missing <= 5) ADD_FAILURE() << "missing pair (" << pr.first << ", " << pr.second << ")";
+    }
+  for (const auto& pr : got)
+    if (!ref.count(pr)) {
+      if (++extra <= 5) ADD_FAILURE() << "extra pair (" << pr.first << ", " << pr.second << ")";
+    }
+  EXPECT_EQ(missing, 0);
+  EXPECT_EQ(extra, 0);
+  EXPECT_EQ(got.size(), ref.size());
+}
+
+struct ListCase {
+  const char* name;
+  Mat2 h;
+  double ratio;  // r_max / r_min
+  int n;
+};
+
+void PrintTo(const ListCase& c, std::ostream* os) { *os << c.name; }
+
+class NeighborListBruteForce : public ::testing::TestWithParam<ListCase> {};
+
+TEST_P(NeighborListBruteForce, MatchesAllImagesBeforeAndAfterSortedRebuild) {
+  const ListCase c = GetParam();
+  const double skin = 0.25;
+  std::vector<Disk> d = random_disks(c.n, c.h, c.ratio, 1234 + c.n);
+  Particles p = make_particles(c.h, d);
+  Cell cell;
+  cell.h = c.h;
+  NeighborList nl;
+  nl.skin = real(skin);
+  build_neighbors(nl, p, cell, false);
+  check_structure(nl, p.n);
+  int dup = 0;
+  auto got = list_pairs(nl, p, &dup);
+  EXPECT_EQ(dup, 0);
+  const auto ref0 = brute_force_pairs(snapshot(p, c.h), c.h, skin);
+  EXPECT_GT(ref0.size(), size_t(c.n));  // a meaningful number of pairs
+  expect_equal_sets(got, ref0);
+
+  // Move every particle by a random real displacement of up to 3 (many cross the
+  // boundary, some by more than a bin), then rebuild with sorting, three times.
+  Rng rng(99 + c.n);
+  for (int round = 0; round < 3; ++round) {
+    const Snapshot before = snapshot(p, c.h);
+    auto s = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.s);
+    auto gid = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.gid);
+    std::vector<Vec2> unwrapped_expected(p.n);
+    const Mat2 hi = c.h.inverse();
+    for (int i = 0; i < p.n; ++i) {
+      const Vec2 ds = hi * vec(rng.uniform(-3, 3), rng.uniform(-3, 3));
+      s(i, 0) += ds.x; s(i, 1) += ds.y;
+      unwrapped_expected[gid(i)] = before.unwrapped[gid(i)] + ds;
+    }
+    Kokkos::deep_copy(p.s, s);
+    build_neighbors(nl, p, cell, true);
+    check_structure(nl, p.n);
+    const Snapshot after = snapshot(p, c.h);
+    // Wrapped into [0,1) with the image counters keeping the unwrapped position.
+    for (int g = 0; g < p.n; ++g) {
+      ASSERT_GE(after.s[g].x, 0); ASSERT_LT(after.s[g].x, 1);
+      ASSERT_GE(after.s[g].y, 0); ASSERT_LT(after.s[g].y, 1);
+      ASSERT_NEAR(after.unwrapped[g].x, unwrapped_expected[g].x, 1e-12);
+      ASSERT_NEAR(after.unwrapped[g].y, unwrapped_expected[g].y, 1e-12);
+    }
+    // Radii followed their particles through the permutation.
+    for (int g = 0; g < p.n; ++g) ASSERT_EQ(after.radius[g], d[g].r);
+    got = list_pairs(nl, p, &dup);
+    EXPECT_EQ(dup, 0);
+    expect_equal_sets(got, brute_force_pairs(after, c.h, skin));
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cells, NeighborListBruteForce,
+    ::testing::Values(ListCase{"Square_ratio53", {20, 0, 0, 20}, 5.0 / 3.0, 500},
+                      ListCase{"Square_ratio4", {20, 0, 0, 20}, 4.0, 500},
+                      ListCase{"Elongated_ratio53", {40, 0, 0, 10}, 5.0 / 3.0, 500},
+                      ListCase{"Elongated_ratio4", {40, 0, 0, 10}, 4.0, 500},
+                      ListCase{"Narrow_ratio4", {40, 0, 0, 4}, 4.0, 200},
+                      ListCase{"Small_ratio53", {5, 0, 0, 5}, 5.0 / 3.0, 30},
+                      ListCase{"Sheared_ratio53", {20, 8, 0, 20}, 5.0 / 3.0, 500},
+                      ListCase{"Sheared_ratio4", {20, 8, 0, 20}, 4.0, 500},
+                      ListCase{"ShearedNegative_ratio4", {20, -8, 0, 20}, 4.0, 500},
+                      ListCase{"ShearedBoth_ratio53", {20, 6, -5, 18}, 5.0 / 3.0, 500}),
+    [](const ::testing::TestParamInfo<ListCase>& info) { return std::string(info.param.name); });
+
+// Between rebuilds the list must stay complete: while needs_rebuild() is false, every
+// pair in contact is in the list. Random displacements and a cell deformation that
+// use part of the skin; rebuild only when asked for.
+TEST(NeighborListSkin, CompleteUntilRebuildRequested) {
+  const Mat2 h0{20, 4, 0, 20};
+  const double skin = 0.3;
+  std::vector<Disk> d = random_disks(300, h0, 5.0 / 3.0, 77);
+  Particles p = make_particles(h0, d);
+  Cell cell;
+  cell.h = h0;
+  NeighborList nl;
+  nl.skin = real(skin);
+  build_neighbors(nl, p, cell, true);
+  Rng rng(5);
+  int rebuilds = 0, checks = 0;
+  for (int step = 0; step < 150; ++step) {
+    // Small random moves and a slow shear + compression of the cell.
+    auto s = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.s);
+    for (int i = 0; i < p.n; ++i) {
+      const Vec2 ds = cell.h.inverse() * vec(rng.uniform(-0.01, 0.01), rng.uniform(-0.01, 0.01));
+      s(i, 0) += ds.x; s(i, 1) += ds.y;
+    }
+    Kokkos::deep_copy(p.s, s);
+    cell.h.xy += 0.006;
+    cell.h.yy -= 0.005;
+    if (needs_rebuild(nl, p, cell)) {
+      build_neighbors(nl, p, cell, step % 2 == 0);
+      ++rebuilds;
+    }
+    // Contacts (skin 0) must all be in the current list. (Minimum image suffices
+    // here: the cutoff is below half the cell width; the image-loop reference is
+    // exercised above.)
+    const Snapshot sn = snapshot(p, cell.h);
+    std::set<GidPair> in_contact;
+    for (int a = 0; a < p.n; ++a)
+      for (int b = a + 1; b < p.n; ++b) {
+        const Vec2 l = branch(cell.h, sn.s[a], sn.s[b]);
+        const double rc = sn.radius[a] + sn.radius[b];
+        if (dot(l, l) < rc * rc) in_contact.insert({a, b});
+      }
+    const auto listed = list_pairs(nl, p);
+    for (const auto& pr : in_contact) {
+      ASSERT_TRUE(listed.count(pr)) << "contact (" << pr.first << ", " << pr.second << ") missing at step " << step;
+      ++checks;
+    }
+  }
+  EXPECT_GT(rebuilds, 2);
+  EXPECT_LT(rebuilds, 100);
+  EXPECT_GT(checks, 1000);
+}
+
+// A cell too small for the cutoff is refused rather than producing a wrong list.
+TEST(NeighborListSkin, RejectsCellBelowTwiceTheCutoff) {
+  std::vector<Disk> d = random_disks(10, {2.5, 0, 0, 2.5}, 5.0 / 3.0, 3);
+  Particles p = make_particles({2.5, 0, 0, 2.5}, d);
+  Cell cell;
+  cell.h = {2.5, 0, 0, 2.5};
+  NeighborList nl;
+  nl.skin = 0.6;  // cutoff 2 r_max + skin >= 2 * 0.375 + 0.6 > 1.25 = half the width
+  EXPECT_THROW(build_neighbors(nl, p, cell, false), std::runtime_error);
+}
+
+}  // namespace
