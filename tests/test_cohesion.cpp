@@ -103,6 +103,7 @@ TEST(Cohesion, SettleBreakAndNoRebonding) {
   EXPECT_LT(g.delta, 0) << "the pair stuck together";
   // It separates at the restitution of a purely repulsive damped contact.
   const double z = sim.contact.zeta, e = std::exp(-z * kPi / std::sqrt(1 - z * z));
+  std::printf("[cohesion] re-formed contact: restitution %.6f, non-cohesive exact %.6f\n", g.vn / v_in, e);
   EXPECT_NEAR(g.vn / v_in, e, 0.01 * e);
   EXPECT_EQ(sim.bonds_broken, 1);
 }

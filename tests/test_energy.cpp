@@ -15,6 +15,10 @@
 //    0.1 N (omega_max dt)^6.
 // Contacts open and close (the force has a kink at delta = 0), which the linear-mode
 // argument ignores; the bounds hold by a wide margin in practice (see the printout).
+// Time steps: Verlet dt = tc/100 (omega_max dt ~ 0.12: bound ~ 3.5e-3); Gear
+// dt = tc/200 (omega_max dt ~ 0.06: bound ~ 4e-4; at tc/100 the N (omega dt)^6 term
+// would make the bound 1.7e-2, too loose to catch e.g. a 2 % error in the elastic
+// energy). Measured (z_max 7): Verlet ~1.2e-4, Gear ~1.3e-5.
 // Linear momentum sum m h v is conserved to round-off for both schemes: pair forces
 // cancel exactly pairwise and both updates are linear in the forces.
 #include <gtest/gtest.h>
@@ -104,7 +108,7 @@ TEST(Energy, VerletBoundedAndMomentumConserved) {
 }
 
 TEST(Energy, GearBoundedAndMomentumConserved) {
-  const EnergyRun r = run_energy(Integrator::Gear, 1.0 / 100, 100000);
+  const EnergyRun r = run_energy(Integrator::Gear, 1.0 / 200, 100000);
   EXPECT_GT(r.contacts_min, 100);
   EXPECT_LT(r.max_rel_dE, r.bound);
   EXPECT_LT(r.max_rel_dp, 1e-12);

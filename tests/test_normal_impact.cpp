@@ -8,6 +8,10 @@
 //   t_c = pi / (omega0 sqrt(1 - zeta^2)),  e = exp(-zeta pi / sqrt(1 - zeta^2)),
 //   omega0 = sqrt(kn / m_eff).
 // The integrators are checked against both to 0.5 % with dt = contact_time / 200.
+// Error budget: the damping force -gamma v_n jumps from 0 to gamma v0 when the contact
+// closes (and back when it opens), at a time a fixed step does not resolve, so the
+// impulse is off by O(gamma v0 dt) relative to m_eff v0: a relative error of order
+// zeta omega0 dt <= 0.3 pi / 200 = 4.7e-3 (omega0 dt <= pi/200 for this dt).
 #include <gtest/gtest.h>
 
 #include <cmath>
