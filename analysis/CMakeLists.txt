@@ -4,9 +4,9 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)
 find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)  # Debian nlohmann-json3-dev (header only)
 
 add_library(dem_analysis STATIC
-  json.cpp
   files.cpp
   snapshot.cpp
   fluctuation.cpp
@@ -28,7 +28,7 @@ add_library(dem_analysis STATIC
 )
 target_include_directories(dem_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(dem_analysis PUBLIC cxx_std_17)
-target_link_libraries(dem_analysis PUBLIC Eigen3::Eigen PRIVATE tomlplusplus::tomlplusplus fmt::fmt)
+target_link_libraries(dem_analysis PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE tomlplusplus::tomlplusplus fmt::fmt)
 
 add_executable(dem_analyze main.cpp)
 set_target_properties(dem_analyze PROPERTIES OUTPUT_NAME dem-analyze)

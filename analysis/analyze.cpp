@@ -51,7 +51,6 @@ struct Row {
 }  // namespace
 
 int analyze_run(const std::string& run_dir, const AnalyzeOptions& opt) {
-  namespace fs = std::filesystem;
   const std::vector<std::string> labels = list_states(run_dir);
   if (labels.empty()) throw std::runtime_error(run_dir + ": no state/<label>/meta.toml");
   auto say = [&](const std::string& m) { if (!opt.quiet) std::fprintf(stderr, "[dem-analyze] %s\n", m.c_str()); };
@@ -125,29 +124,29 @@ int analyze_run(const std::string& run_dir, const AnalyzeOptions& opt) {
     write_atomic(sd + "/band_scan.csv", scan_csv(br));
     write_atomic(sd + "/band_candidates.csv", candidates_csv(br));
     Json bj = bands_json(br, d, cr, st.broken.from_bonds);
-    bj.set("state", label);
-    bj.set("eps11", sn.eps11());
-    bj.set("field", opt.field);
-    write_atomic(sd + "/bands.json", bj.dump());
+    bj["state"] = label;
+    bj["eps11"] = sn.eps11();
+    bj["field"] = opt.field;
+    write_atomic(sd + "/bands.json", dump_json(bj));
     if (label == band_state) {
       summary_bands = bj;
       // Cross-check: the same detection on the share of broken bonds per particle.
       const BandResult bb = detect_bands(sn.h, s, st.broken.broken_share(), bo);
       band_by_broken = Json::object();
       const Family* f = bb.families.empty() ? nullptr : &bb.families.front();
-      band_by_broken.set("count", f ? int(f->bands.size()) : 0);
-      band_by_broken.set("angle_deg", f ? f->measured_angle_deg : kNan);
-      band_by_broken.set("admissible_angle_deg", f ? f->dir().angle_deg : kNan);
+      band_by_broken["count"] = f ? int(f->bands.size()) : 0;
+      band_by_broken["angle_deg"] = f ? f->measured_angle_deg : kNan;
+      band_by_broken["admissible_angle_deg"] = f ? f->dir().angle_deg : kNan;
       double w = 0;
       if (f) for (const auto& b : f->bands) w += b.width;
-      band_by_broken.set("width_d", f ? w / f->bands.size() / d : kNan);
-      band_by_broken.set("contrast", f ? f->profile.contrast : kNan);
+      band_by_broken["width_d"] = f ? w / f->bands.size() / d : kNan;
+      band_by_broken["contrast"] = f ? f->profile.contrast : kNan;
     }
 
     const Fabric fab = fabric_of(contact_normals(sn));
-    if (label == "iso" || (summary_fabric.type() == Json::Type::Null && label == labels.front())) {
+    if (label == "iso" || (summary_fabric.is_null() && label == labels.front())) {
       summary_fabric = fabric_json(fab);
-      summary_fabric.set("state", label);
+      summary_fabric["state"] = label;
       const auto dens = orientation_density(contact_normals(sn), 36);
       std::vector<double> lo, hi;
       for (size_t k = 0; k < dens.size(); ++k) { lo.push_back(5.0 * k); hi.push_back(5.0 * (k + 1)); }
@@ -260,26 +259,23 @@ int analyze_run(const std::string& run_dir, const AnalyzeOptions& opt) {
     write_atomic(vdir + "/contacts.pvd", pvd(pvd_c));
   }
 
-  if (band_by_broken.type() != Json::Type::Null) summary_bands.set("by_broken", band_by_broken);
+  if (!band_by_broken.is_null()) summary_bands["by_broken"] = band_by_broken;
   Json analysis_meta = Json::object();
-  analysis_meta.set("tool", "dem-analyze");
-  analysis_meta.set("band_state", band_state);
-  analysis_meta.set("band_field", opt.field);
-  analysis_meta.set("neighbour_gap_d", opt.gap);
-  analysis_meta.set("pmax", opt.bands.pmax);
-  analysis_meta.set("states", int(labels.size()));
-  analysis_meta.set("docs", "docs/analysis.md");
-  write_atomic(adir + "/bands.json", summary_bands.dump());
+  analysis_meta["tool"] = "dem-analyze";
+  analysis_meta["band_state"] = band_state;
+  analysis_meta["band_field"] = opt.field;
+  analysis_meta["neighbour_gap_d"] = opt.gap;
+  analysis_meta["pmax"] = opt.bands.pmax;
+  analysis_meta["states"] = int(labels.size());
+  analysis_meta["docs"] = "docs/analysis.md";
+  write_atomic(adir + "/bands.json", dump_json(summary_bands));
   if (opt.summary) {
-    const std::string sp = run_dir + "/summary.json";
-    Json sum = Json::object();
-    if (fs::exists(sp)) sum = Json::parse(read_text(sp));
-    if (!sum.is_object()) throw std::runtime_error(sp + ": not a JSON object");
-    sum.set("bands", summary_bands);
-    if (summary_fabric.type() != Json::Type::Null) sum.set("fabric", summary_fabric);
-    if (summary_sizes.type() != Json::Type::Null) sum.set("sizes", summary_sizes);
-    sum.set("analysis", analysis_meta);
-    write_atomic(sp, sum.dump());
+    Json add = Json::object();
+    add["bands"] = summary_bands;
+    if (!summary_fabric.is_null()) add["fabric"] = summary_fabric;
+    if (!summary_sizes.is_null()) add["sizes"] = summary_sizes;
+    add["analysis"] = analysis_meta;
+    merge_into_json_file(run_dir + "/summary.json", add);
   }
   say("wrote " + adir + (opt.vtk ? " and " + vdir : "") + (opt.summary ? ", merged into summary.json" : ""));
   return 0;

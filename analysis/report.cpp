@@ -1,8 +1,11 @@
 #include "report.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <limits>
+#include <stdexcept>
 
+#include "files.hpp"
 #include "tables.hpp"
 
 namespace analysis {
@@ -21,28 +24,28 @@ Json family_json(const Family& f, double mean_d) {
   Json pq = Json::array();
   pq.push_back(f.dir().p);
   pq.push_back(f.dir().q);
-  o.set("direction", pq);
-  o.set("angle_deg", f.measured_angle_deg);
-  o.set("admissible_angle_deg", f.dir().angle_deg);
-  o.set("period_d", f.dir().period / mean_d);
-  o.set("normal", vec2(f.dir().normal));
-  o.set("contrast", f.profile.contrast);
-  o.set("count", int(f.bands.size()));
+  o["direction"] = pq;
+  o["angle_deg"] = f.measured_angle_deg;
+  o["admissible_angle_deg"] = f.dir().angle_deg;
+  o["period_d"] = f.dir().period / mean_d;
+  o["normal"] = vec2(f.dir().normal);
+  o["contrast"] = f.profile.contrast;
+  o["count"] = int(f.bands.size());
   double w = 0;
   Json bands = Json::array();
   for (const auto& b : f.bands) {
     Json bo = Json::object();
-    bo.set("center_w", b.center_w);
-    bo.set("left_w", b.left_w);
-    bo.set("right_w", b.right_w);
-    bo.set("width_d", b.width / mean_d);
-    bo.set("height", b.height);
+    bo["center_w"] = b.center_w;
+    bo["left_w"] = b.left_w;
+    bo["right_w"] = b.right_w;
+    bo["width_d"] = b.width / mean_d;
+    bo["height"] = b.height;
     bands.push_back(bo);
     w += b.width;
   }
-  o.set("width_d", f.bands.empty() ? std::numeric_limits<double>::quiet_NaN() : w / f.bands.size() / mean_d);
-  o.set("area_fraction", f.area_fraction());
-  o.set("bands", bands);
+  o["width_d"] = f.bands.empty() ? std::numeric_limits<double>::quiet_NaN() : w / f.bands.size() / mean_d;
+  o["area_fraction"] = f.area_fraction();
+  o["bands"] = bands;
   return o;
 }
 
@@ -52,58 +55,75 @@ Json bands_json(const BandResult& r, double mean_d, const CrackStats& cr, bool f
   const double nan = std::numeric_limits<double>::quiet_NaN();
   Json o = Json::object();
   const Family* f = r.families.empty() ? nullptr : &r.families.front();
-  o.set("count", f ? int(f->bands.size()) : 0);
+  o["count"] = f ? int(f->bands.size()) : 0;
   int total = 0;
   for (const auto& fam : r.families) total += int(fam.bands.size());
-  o.set("count_total", total);
-  o.set("families_found", int(r.families.size()));
-  o.set("angle_deg", f ? f->measured_angle_deg : nan);
-  o.set("admissible_angle_deg", f ? f->dir().angle_deg : nan);
+  o["count_total"] = total;
+  o["families_found"] = int(r.families.size());
+  o["angle_deg"] = f ? f->measured_angle_deg : nan;
+  o["admissible_angle_deg"] = f ? f->dir().angle_deg : nan;
   if (f) {
     Json pq = Json::array();
     pq.push_back(f->dir().p);
     pq.push_back(f->dir().q);
-    o.set("direction", pq);
+    o["direction"] = pq;
   }
   double w = 0;
   if (f) for (const auto& b : f->bands) w += b.width;
-  o.set("width_d", f ? w / f->bands.size() / mean_d : nan);
-  o.set("period_d", f ? f->dir().period / mean_d : nan);
-  o.set("contrast", f ? f->profile.contrast : nan);
-  o.set("scan_best_angle_deg", r.scan.best());
-  o.set("area_fraction", r.area_fraction());
-  o.set("broken_source", from_bonds ? "bonds of the iso state" : "non-cohesive contacts");
-  o.set("broken_total", cr.broken);
-  o.set("broken_inside", cr.broken_inside);
-  o.set("broken_fraction_inside", cr.broken_fraction_inside());
-  o.set("broken_enrichment", cr.enrichment());
-  o.set("broken_share_inside", cr.broken_share_inside());
-  o.set("broken_share_outside", cr.broken_share_outside());
+  o["width_d"] = f ? w / f->bands.size() / mean_d : nan;
+  o["period_d"] = f ? f->dir().period / mean_d : nan;
+  o["contrast"] = f ? f->profile.contrast : nan;
+  o["scan_best_angle_deg"] = r.scan.best();
+  o["area_fraction"] = r.area_fraction();
+  o["broken_source"] = from_bonds ? "bonds of the iso state" : "non-cohesive contacts";
+  o["broken_total"] = cr.broken;
+  o["broken_inside"] = cr.broken_inside;
+  o["broken_fraction_inside"] = cr.broken_fraction_inside();
+  o["broken_enrichment"] = cr.enrichment();
+  o["broken_share_inside"] = cr.broken_share_inside();
+  o["broken_share_outside"] = cr.broken_share_outside();
   Json fams = Json::array();
   for (const auto& fam : r.families) fams.push_back(family_json(fam, mean_d));
-  o.set("families", fams);
+  o["families"] = fams;
   return o;
 }
 
 Json fabric_json(const Fabric& f) {
   Json o = Json::object();
-  o.set("contacts", f.contacts);
+  o["contacts"] = f.contacts;
   Json phi = Json::array();
   phi.push_back(f.phi(0, 0)); phi.push_back(f.phi(0, 1)); phi.push_back(f.phi(1, 0)); phi.push_back(f.phi(1, 1));
-  o.set("phi", phi);
-  o.set("anisotropy", f.anisotropy);
-  o.set("major_angle_deg", f.major_angle_deg);
+  o["phi"] = phi;
+  o["anisotropy"] = f.anisotropy;
+  o["major_angle_deg"] = f.major_angle_deg;
   return o;
 }
 
 Json sizes_json(const SizeStats& s) {
   Json o = Json::object();
-  o.set("d_min", s.d_min);
-  o.set("d_max", s.d_max);
-  o.set("d_mean", s.d_mean);
-  o.set("d_std", s.d_std);
-  o.set("d_max_over_d_min", s.d_min > 0 ? s.d_max / s.d_min : std::numeric_limits<double>::quiet_NaN());
+  o["d_min"] = s.d_min;
+  o["d_max"] = s.d_max;
+  o["d_mean"] = s.d_mean;
+  o["d_std"] = s.d_std;
+  o["d_max_over_d_min"] = s.d_min > 0 ? s.d_max / s.d_min : std::numeric_limits<double>::quiet_NaN();
   return o;
+}
+
+std::string dump_json(const Json& j) { return j.dump(2) + "\n"; }
+
+void merge_into_json_file(const std::string& path, const Json& additions) {
+  if (!additions.is_object()) throw std::invalid_argument("merge_into_json_file: additions must be an object");
+  Json doc = Json::object();
+  if (std::filesystem::exists(path)) {
+    try {
+      doc = Json::parse(read_text(path));
+    } catch (const Json::exception& e) {
+      throw std::runtime_error(path + ": " + e.what());
+    }
+    if (!doc.is_object()) throw std::runtime_error(path + ": not a JSON object");
+  }
+  for (const auto& kv : additions.items()) doc[kv.key()] = kv.value();
+  write_atomic(path, dump_json(doc));
 }
 
 std::string profile_csv(const BandResult& r, const std::vector<Vec2>& broken_where, const std::vector<Vec2>& bond_where) {

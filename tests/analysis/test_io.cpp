@@ -8,14 +8,15 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <random>
 
 #include "analyze.hpp"
 #include "chains.hpp"
 #include "construct.hpp"
 #include "files.hpp"
-#include "json.hpp"
 #include "pairs.hpp"
+#include "report.hpp"
 #include "tables.hpp"
 #include "vtk.hpp"
 
@@ -29,25 +30,90 @@ std::string temp_dir(const std::string& name) {
   return d.string();
 }
 
+std::vector<std::string> keys_of(const Json& o) {
+  std::vector<std::string> k;
+  for (const auto& kv : o.items()) k.push_back(kv.key());
+  return k;
+}
+
+// merge_into_json_file (how dem-analyze merges into summary.json) on a constructed file:
+// the other keys keep their order and values, present keys are replaced in place, new
+// ones are appended, non-finite numbers become null, no temporary file stays behind.
 TEST(Json, ParseMergeDumpKeepsOtherValues) {
   const std::string text =
-      R"({"a" : 0.10000000000000001, "s" : "x\"y\\z\u00e9", "n" : null, "t" : true,)"
-      R"( "arr" : [1, -2.5e-3, {"k": []}], "obj" : {"z": 1, "y": {}}})";
-  Json j = Json::parse(text);
-  ASSERT_TRUE(j.is_object());
-  EXPECT_EQ(j.find("s")->string(), "x\"y\\z\xc3\xa9");
-  j.set("obj", Json(2.5));
-  j.set("new", Json(std::nan("")));
-  const Json k = Json::parse(j.dump());
-  EXPECT_EQ(k.items().size(), 7u);
-  EXPECT_EQ(k.items()[0].first, "a");
-  EXPECT_NE(j.dump().find("0.10000000000000001"), std::string::npos);  // number text kept
-  EXPECT_EQ(k.find("obj")->number(), 2.5);
-  EXPECT_EQ(k.find("new")->type(), Json::Type::Null);
-  EXPECT_EQ(k.find("arr")->at(2).find("k")->size(), 0u);
-  EXPECT_EQ(k.find("s")->string(), j.find("s")->string());
-  EXPECT_THROW(Json::parse("{\"a\": 1,}"), std::runtime_error);
-  EXPECT_THROW(Json::parse("[1 2]"), std::runtime_error);
+      "{\n    \"a\" : 0.10000000000000001,\n    \"s\" : \"x\\\"y\\\\z\\u00e9 \\ud83d\\ude00\",\n"
+      "    \"n\" : null,\n    \"t\" : true,\n    \"f\" : false,\n    \"big\" : 9007199254740993,\n"
+      "    \"neg\" : -7,\n    \"arr\" : [1, -2.5e-3, {\"k\" : []}],\n    \"obj\" : {\"z\" : 1, \"y\" : {}},\n"
+      "    \"bands\" : \"old\",\n    \"tail\" : 1e300\n}\n";
+  const Json before = Json::parse(text);
+  const std::string dir = temp_dir("json");
+  const std::string path = dir + "/summary.json";
+  write_atomic(path, text);
+
+  Json add = Json::object();
+  add["bands"] = Json::object();
+  add["bands"]["count"] = 1;
+  add["bands"]["width_d"] = std::nan("");
+  add["fabric"] = Json::object();
+  add["fabric"]["contacts"] = 12;
+  add["fabric"]["phi"] = Json::array({0.5, 0.0, 0.0, 0.5});
+  add["sizes"] = Json::object();
+  add["sizes"]["d_max_over_d_min"] = std::numeric_limits<double>::infinity();
+  add["sizes"]["d_min"] = -std::numeric_limits<double>::infinity();
+  add["analysis"] = Json::object();
+  add["analysis"]["tool"] = "dem-analyze";
+  merge_into_json_file(path, add);
+
+  const std::string out = read_text(path);
+  for (const char* bad : {"nan", "NaN", "inf", "Infinity"}) EXPECT_EQ(out.find(bad), std::string::npos) << bad;
+  const Json k = Json::parse(out);
+  ASSERT_TRUE(k.is_object());
+  EXPECT_EQ(keys_of(k), (std::vector<std::string>{"a", "s", "n", "t", "f", "big", "neg", "arr", "obj", "bands", "tail",
+                                                  "fabric", "sizes", "analysis"}));
+  for (const auto& kv : before.items())
+    if (kv.key() != "bands") EXPECT_EQ(k.at(kv.key()), kv.value()) << kv.key();
+  EXPECT_EQ(k.at("a").get<double>(), 0.10000000000000001);
+  EXPECT_EQ(k.at("s").get<std::string>(), "x\"y\\z\xc3\xa9 \xf0\x9f\x98\x80");
+  EXPECT_TRUE(k.at("n").is_null());
+  EXPECT_EQ(k.at("t"), true);
+  EXPECT_EQ(k.at("f"), false);
+  EXPECT_EQ(k.at("big").get<std::int64_t>(), 9007199254740993LL);  // beyond double precision, kept exact
+  EXPECT_EQ(k.at("neg").get<int>(), -7);
+  EXPECT_EQ(k.at("arr").size(), 3u);
+  EXPECT_EQ(k.at("arr").at(1).get<double>(), -2.5e-3);
+  EXPECT_TRUE(k.at("arr").at(2).at("k").is_array());
+  EXPECT_EQ(k.at("arr").at(2).at("k").size(), 0u);
+  EXPECT_EQ(keys_of(k.at("obj")), (std::vector<std::string>{"z", "y"}));
+  EXPECT_EQ(k.at("tail").get<double>(), 1e300);
+  // The new objects, with NaN and infinities as null.
+  ASSERT_TRUE(k.at("bands").is_object());
+  EXPECT_EQ(k.at("bands").at("count").get<int>(), 1);
+  EXPECT_TRUE(k.at("bands").at("width_d").is_null());
+  EXPECT_EQ(k.at("fabric").at("contacts").get<int>(), 12);
+  EXPECT_EQ(k.at("fabric").at("phi").at(3).get<double>(), 0.5);
+  EXPECT_TRUE(k.at("sizes").at("d_max_over_d_min").is_null());
+  EXPECT_TRUE(k.at("sizes").at("d_min").is_null());
+  EXPECT_EQ(k.at("analysis").at("tool").get<std::string>(), "dem-analyze");
+  EXPECT_EQ(keys_of(k.at("bands")), (std::vector<std::string>{"count", "width_d"}));
+  // Written through a temporary name: only summary.json is left in the folder.
+  std::vector<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  EXPECT_EQ(names, (std::vector<std::string>{"summary.json"}));
+  // Merging again (dem-analyze run twice) changes nothing.
+  merge_into_json_file(path, add);
+  EXPECT_EQ(read_text(path), out);
+
+  // No file yet: an object with just the new keys.
+  const std::string fresh = dir + "/fresh.json";
+  merge_into_json_file(fresh, add);
+  EXPECT_EQ(keys_of(Json::parse(read_text(fresh))), (std::vector<std::string>{"bands", "fabric", "sizes", "analysis"}));
+  // Not an object, or not JSON: an error, and the file is left as it was.
+  for (const std::string bad : {"[1, 2]\n", "{\"a\": 1,}\n", "[1 2]\n", "{\"a\": NaN}\n"}) {
+    write_atomic(path, bad);
+    EXPECT_THROW(merge_into_json_file(path, add), std::runtime_error) << bad;
+    EXPECT_EQ(read_text(path), bad);
+  }
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Io, StateFolderRoundTrip) {
@@ -180,17 +246,19 @@ TEST(Analyze, RunFolderEndToEnd) {
   opt.quiet = true;
   ASSERT_EQ(analyze_run(dir, opt), 0);
   const Json s = Json::parse(read_text(dir + "/summary.json"));
-  EXPECT_EQ(s.find("particles")->number(), 2000);
-  EXPECT_EQ(s.find("peak")->find("eps11")->number(), 0.008);
-  const Json* b = s.find("bands");
-  ASSERT_TRUE(b && b->is_object());
-  EXPECT_EQ(b->find("count")->number(), 1);
+  EXPECT_EQ(keys_of(s), (std::vector<std::string>{"particles", "peak", "bands", "fabric", "sizes", "analysis"}));
+  EXPECT_EQ(s.at("particles").get<int>(), 2000);
+  EXPECT_EQ(s.at("peak").at("eps11").get<double>(), 0.008);
+  const Json& b = s.at("bands");
+  ASSERT_TRUE(b.is_object());
+  EXPECT_EQ(b.at("count").get<int>(), 1);
   const double expect = make_direction(fin.h, 1, -1).angle_deg;
-  EXPECT_NEAR(b->find("admissible_angle_deg")->number(), expect, 1e-9);
-  EXPECT_NEAR(b->find("angle_deg")->number(), expect, 3);
-  EXPECT_NEAR(b->find("width_d")->number(), 5 * make_direction(fin.h, 1, -1).period / d.period, 1.0);
-  EXPECT_GT(b->find("broken_fraction_inside")->number(), 0.9);
-  EXPECT_NEAR(s.find("fabric")->find("contacts")->number(), double(iso.c.size()), 0);
+  EXPECT_NEAR(b.at("admissible_angle_deg").get<double>(), expect, 1e-9);
+  EXPECT_NEAR(b.at("angle_deg").get<double>(), expect, 3);
+  EXPECT_NEAR(b.at("width_d").get<double>(), 5 * make_direction(fin.h, 1, -1).period / d.period, 1.0);
+  EXPECT_GT(b.at("broken_fraction_inside").get<double>(), 0.9);
+  EXPECT_NEAR(s.at("fabric").at("contacts").get<double>(), double(iso.c.size()), 0);
+  EXPECT_EQ(s.at("analysis").at("tool").get<std::string>(), "dem-analyze");
   for (const char* f : {"analysis/final/particles.csv", "analysis/final/band_profile.csv", "analysis/states.csv",
                         "analysis/orientation_iso.csv", "vtk/final_particles.vtp", "vtk/final_contacts.vtp",
                         "vtk/series.pvd"})
