@@ -161,7 +161,7 @@ class Runner {
     const long steps = long(std::ceil(sc_.shake_time / sim_.dt));
     const long every = std::max(1L, steps / 20);
     for (long k = 0; k < steps; ++k) {
-      sim_.step();
+      advance();
       if ((k + 1) % every == 0) record();
       progress(fmt::format("t {:.1f} / {:.1f}", double(k + 1) * sim_.dt, sc_.shake_time), double(k + 1) / steps);
     }
@@ -174,7 +174,7 @@ class Runner {
     const long check = 200;
     long k = 0;
     for (;;) {
-      sim_.step();
+      advance();
       ++k;
       if (k % check) continue;
       const Mat2 st = sim_.last.stress();
@@ -235,7 +235,7 @@ class Runner {
     while (next_snap < snaps.size() && snaps[next_snap] <= eps11() + 1e-12) ++next_snap;
     const double e_end = sc_.final_strain;
     for (;;) {
-      sim_.step();
+      advance();
       const double e = eps11();
       if (e >= next_out - 1e-12 || e >= e_end) {
         const Row& row = record();
@@ -266,6 +266,31 @@ class Runner {
       frame_.s0[2 * gid(i)] = s(i, 0) + img(i, 0);
       frame_.s0[2 * gid(i) + 1] = s(i, 1) + img(i, 1);
     }
+  }
+
+  // One step, with a periodic check for a blown-up integration: a non-finite stress or
+  // an overlap larger than the smaller radius stops the run after a last snapshot.
+  void advance() {
+    std::string cause;
+    try {
+      sim_.step();
+    } catch (const std::exception& e) {
+      cause = e.what();
+    }
+    if (cause.empty()) {
+      if (sim_.steps % 100) return;
+      const Mat2 st = sim_.last.stress();
+      if (!std::isfinite(double(st.xx + st.xy + st.yx + st.yy)) || !std::isfinite(double(sim_.cell.h.det())))
+        cause = "non-finite stress or cell";
+      else if (const double ov = double(dem::max_relative_overlap(sim_.p, sim_.nl, sim_.cell)); ov > 1)
+        cause = fmt::format("overlap of {:.3g} radii", ov);
+      if (cause.empty()) return;
+    }
+    write_state(opt_.outdir + "/state", "blowup", sim_, frame_);
+    throw std::runtime_error(fmt::format(
+        "numerical instability in stage {} at step {} (time {:.6g}): {}; the time step is probably above the "
+        "stability limit ([numerics] dt_fraction = {}). Last state: {}/state/blowup",
+        stage_, sim_.steps, double(sim_.time), cause, sc_.dt_fraction, opt_.outdir));
   }
 
   // --- measurement and output --------------------------------------------------

@@ -1,5 +1,7 @@
 #include "binning.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -9,12 +11,19 @@ namespace dem {
 
 void bin_particles(Particles& p, const Cell& cell, real cutoff, Bins& bins) {
   const Vec2 w = cell.widths();
+  if (!dem::isfinite(w.x) || !dem::isfinite(w.y))
+    throw std::runtime_error("non-finite cell: the integration has blown up");
   if (!(cutoff < real(0.5) * dem::min(w.x, w.y)))
     throw std::runtime_error("cell too small for the neighbour cutoff: cutoff " +
                              std::to_string(cutoff) + " must be below half the smallest cell width " +
                              std::to_string(dem::min(w.x, w.y)));
-  auto fit = [](real width, real rc) { const int k = int(width / rc); return k >= 3 ? k : 1; };
-  const int nx = fit(w.x, cutoff), ny = fit(w.y, cutoff);
+  // Far more bins than particles only happens for an exploded cell; cap the count.
+  const double cap = 4.0 * p.n + 16;
+  auto fit = [&](double width) {
+    const double k = std::floor(width / cutoff);
+    return k >= 3 ? int(std::min(k, cap)) : 1;
+  };
+  const int nx = fit(w.x), ny = std::min(fit(w.y), std::max(1, int(cap / nx)));
   bins.nx = nx; bins.ny = ny;
   if (int(bins.of.extent(0)) != p.n) {
     bins.of = View1<int>("bin_of", p.n);
@@ -24,7 +33,12 @@ void bin_particles(Particles& p, const Cell& cell, real cutoff, Bins& bins) {
   View1<int> counts("bin_counts", nx * ny);
 
   auto s = p.s; auto image = p.image; auto of = bins.of;
-  Kokkos::parallel_for("dem::bin_assign", Kokkos::RangePolicy<ExecSpace>(0, p.n), KOKKOS_LAMBDA(int i) {
+  int bad = 0;
+  Kokkos::parallel_reduce("dem::bin_assign", Kokkos::RangePolicy<ExecSpace>(0, p.n), KOKKOS_LAMBDA(int i, int& nbad) {
+    if (!dem::isfinite(s(i, 0)) || !dem::isfinite(s(i, 1))) {  // keep indices valid; reported below
+      s(i, 0) = s(i, 1) = 0;
+      nbad += 1;
+    }
     for (int d = 0; d < 2; ++d) {
       const real f = dem::floor(s(i, d));
       s(i, d) -= f;
@@ -35,7 +49,8 @@ void bin_particles(Particles& p, const Cell& cell, real cutoff, Bins& bins) {
     const int by = dem::min(int(s(i, 1) * ny), ny - 1);
     of(i) = bx + nx * by;
     Kokkos::atomic_fetch_add(&counts(of(i)), 1);
-  });
+  }, bad);
+  if (bad) throw std::runtime_error(std::to_string(bad) + " particles with non-finite positions: the integration has blown up");
   exclusive_scan("dem::bin_scan", counts, bins.offsets);
   Kokkos::deep_copy(counts, 0);
   auto offsets = bins.offsets; auto members = bins.members;

@@ -127,6 +127,25 @@ TEST(App, UnwritableOutputFails) {
   EXPECT_TRUE(fs::is_regular_file(blocker));
 }
 
+TEST(App, UnstableTimeStepStopsWithSnapshot) {
+  // dt at the contact period itself: far beyond the stability limit of either scheme.
+  TempDir d;
+  const auto f = d.write("unstable.toml", "[sample]\nn = 400\n[numerics]\ndt_fraction = 1.0\n");
+  const auto out = d.path / "out";
+  const std::string cmd = std::string(DEM_BIAXIAL_EXE) + " " + f + " -o " + out.string() + " --no-figures 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  std::string text;
+  char buf[512];
+  while (fgets(buf, sizeof buf, p)) text += buf;
+  const int rc = pclose(p);
+  EXPECT_NE(rc, 0);
+  EXPECT_NE(text.find("numerical instability"), std::string::npos) << text;
+  EXPECT_NE(text.find("at step"), std::string::npos) << text;
+  EXPECT_TRUE(fs::exists(out / "state" / "blowup" / "particles.csv"));
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+}
+
 TEST(App, HelpListsOptions) {
   const std::string cmd = std::string(DEM_BIAXIAL_EXE) + " --help";
   FILE* p = popen(cmd.c_str(), "r");
