@@ -17,10 +17,15 @@ target_link_libraries(dem_physics_tests PRIVATE dem_kernels GTest::gtest)
 # OMP_WAIT_POLICY=passive: the kernels of one step are tiny, and with the default
 # (active) policy a spinning OpenMP worker on a shared 2-core machine slows the tests
 # down by one to two orders of magnitude whenever another process holds a core.
+# (gtest_discover_tests flattens a multi-entry ENVIRONMENT list, so the second
+# variable is set by running each test through "cmake -E env", the executor that
+# gtest_discover_tests takes from CROSSCOMPILING_EMULATOR.)
+set_target_properties(dem_physics_tests PROPERTIES
+  CROSSCOMPILING_EMULATOR "${CMAKE_COMMAND};-E;env;OMP_WAIT_POLICY=passive")
 gtest_discover_tests(dem_physics_tests
   DISCOVERY_TIMEOUT 60
   NO_PRETTY_VALUES
-  PROPERTIES ENVIRONMENT "OMP_PROC_BIND=false;OMP_WAIT_POLICY=passive")
+  PROPERTIES ENVIRONMENT "OMP_PROC_BIND=false")
 
 # Long conservation runs (1e5 steps of a 196-disk packing). Their cost is a dozen tiny
 # kernels per step, so a second OpenMP thread only adds barrier waits, and on a busy
@@ -30,9 +35,11 @@ gtest_discover_tests(dem_physics_tests
 # inherited OMP_NUM_THREADS.
 add_executable(dem_conservation_tests main.cpp test_energy.cpp)
 target_link_libraries(dem_conservation_tests PRIVATE dem_kernels GTest::gtest)
+set_target_properties(dem_conservation_tests PROPERTIES
+  CROSSCOMPILING_EMULATOR "${CMAKE_COMMAND};-E;env;OMP_NUM_THREADS=1")
 gtest_discover_tests(dem_conservation_tests
   DISCOVERY_TIMEOUT 60
-  PROPERTIES ENVIRONMENT "OMP_PROC_BIND=false;OMP_NUM_THREADS=1" TIMEOUT 120)
+  PROPERTIES ENVIRONMENT "OMP_PROC_BIND=false" TIMEOUT 120)
 
 # Fixed, seeded scenario that dumps its final state, and the comparison tool.
 add_executable(dem_trajectory trajectory_dump.cpp)
@@ -45,9 +52,12 @@ set_target_properties(dem_trajectory_compare PROPERTIES OUTPUT_NAME dem-trajecto
 # The kernels sum the contact stress in a reduction whose order depends on the thread
 # count (and backend); the stress drives the stress-controlled cell, so the two runs
 # differ from the first step at round-off (1e-16) and the dense, frictional packing
-# amplifies that difference. Over the 2000 steps of the scenario the measured growth
-# leaves the difference many orders below 1e-8, while any real discrepancy (a race,
-# a missed pair, a wrong history transfer) changes forces at O(1).
+# amplifies that difference. Measured after the 2000 steps of the scenario: 2.5e-10
+# (worst column: torques) for 1 vs 2 threads and for Serial vs OpenMP, 40 times below
+# the tolerance; any real discrepancy (a race, a missed pair, a wrong history
+# transfer) changes forces at O(1). Longer runs are not comparable this way: the
+# difference keeps growing (5e-10 at 4000 steps; in a looser, gas-like variant of the
+# scenario it reached O(1) by 8000 steps).
 set(DEM_TRAJECTORY_TOL 1e-8)
 
 add_test(NAME trajectory_omp_1_vs_2_threads

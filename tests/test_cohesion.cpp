@@ -81,7 +81,9 @@ TEST(Cohesion, SettleBreakAndNoRebonding) {
   EXPECT_EQ(sim.last.cohesive, 0);
   EXPECT_EQ(sim.last.contacts, 0);
   const PairState open = pair_state(sim.nl, sim.p, 0, 1);
-  if (open.found) EXPECT_EQ(open.cohesive, 0);
+  if (open.found) {
+    EXPECT_EQ(open.cohesive, 0);
+  }
 
   // 3. Push back together: a new, non-cohesive contact; the pair bounces.
   g = geometry(sim);

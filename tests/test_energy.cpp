@@ -94,9 +94,10 @@ EnergyRun run_energy(Integrator scheme, double dt_fraction, long steps) {
   const double h = out.omega_dt;
   out.bound = scheme == Integrator::Verlet ? h * h / 4 : 0.1 * h * h * h + 0.1 * steps * std::pow(h, 6);
   std::printf("[energy] %s dt = tc*%.4f, %ld steps: max |dE|/E0 = %.3e, bound %.3e (omega_max dt = %.3f, "
-              "z_max %d, contacts %d..%d), max |dP|/sum|p| = %.2e\n",
+              "z_max %d, contacts %d..%d), max |dP|/sum|p| = %.2e [%d threads]\n",
               scheme == Integrator::Gear ? "Gear  " : "Verlet", dt_fraction, steps, out.max_rel_dE, out.bound,
-              out.omega_dt, out.z_max, out.contacts_min, out.contacts_max, out.max_rel_dp);
+              out.omega_dt, out.z_max, out.contacts_min, out.contacts_max, out.max_rel_dp,
+              int(ExecSpace().concurrency()));
   return out;
 }
 

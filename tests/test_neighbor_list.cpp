@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <ostream>
 #include <set>
 #include <stdexcept>
@@ -53,7 +55,9 @@ void check_structure(const NeighborList& nl, int n) {
   for (int j = 0; j < n; ++j)
     for (int q = toff(j); q < toff(j + 1); ++q) {
       ASSERT_EQ(pj(tp(q)), j);
-      if (q > toff(j)) ASSERT_LT(tp(q - 1), tp(q));
+      if (q > toff(j)) {
+        ASSERT_LT(tp(q - 1), tp(q));
+      }
       ++seen[tp(q)];
     }
   for (int k = 0; k < nl.n_pairs; ++k) ASSERT_EQ(seen[k], 1);
@@ -199,6 +203,50 @@ TEST(NeighborListSkin, CompleteUntilRebuildRequested) {
   EXPECT_GT(rebuilds, 2);
   EXPECT_LT(rebuilds, 100);
   EXPECT_GT(checks, 1000);
+}
+
+// A dilute gas in a very large cell (a valid input: the cutoff is far below half the
+// width, as in a sample whose stress-controlled cell has blown up): the list must still
+// equal the brute-force one. Binning sizes its grid by the cell area alone, so here
+// nx * ny overflows int. Run in a child process so that a crash fails this test only.
+int dilute_huge_cell_mismatches() {
+  const double L = 6e4;  // 50000 bins of 1.2 per side: nx * ny = 2.5e9 > INT_MAX
+  const Mat2 h{real(L), 0, 0, real(L)};
+  Rng rng(2024);
+  std::vector<Disk> d;
+  for (int k = 0; k < 15; ++k) {  // 15 touching pairs scattered over the cell
+    const double x = rng.uniform(0, L), y = rng.uniform(0, L), a = rng.uniform(0, 2 * kPi);
+    d.push_back({x, y, 0.5});
+    d.push_back({x + 0.95 * std::cos(a), y + 0.95 * std::sin(a), 0.5});
+  }
+  try {
+    Particles p = make_particles(h, d);
+    Cell cell;
+    cell.h = h;
+    NeighborList nl;
+    nl.skin = 0.2;
+    build_neighbors(nl, p, cell, true);
+    const auto got = list_pairs(nl, p);
+    const auto ref = brute_force_pairs(snapshot(p, h), h, 0.2);
+    int bad = int(ref.size() != 15);
+    for (const auto& pr : ref) bad += got.count(pr) ? 0 : 1;
+    bad += int(got.size() != ref.size());
+    std::fprintf(stderr, "dilute huge cell: %zu pairs listed, %zu expected, bins %d x %d\n", got.size(), ref.size(),
+                 nl.bins.nx, nl.bins.ny);
+    return bad;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "dilute huge cell: exception: %s\n", e.what());
+    return 1;
+  }
+}
+
+TEST(NeighborListSkin, DiluteHugeCellMatchesBruteForce) {
+#ifdef GTEST_FLAG_SET
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+#else
+  ::testing::GTEST_FLAG(death_test_style) = "threadsafe";
+#endif
+  EXPECT_EXIT(std::exit(dilute_huge_cell_mismatches() == 0 ? 0 : 1), ::testing::ExitedWithCode(0), "");
 }
 
 // A cell too small for the cutoff is refused rather than producing a wrong list.

@@ -6,9 +6,9 @@
 // invariant under i <-> j (n and t both flip, and so does the relative velocity).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
-#include <ostream>
-#include <string>
+#include <cstdio>
 
 #include "helpers.hpp"
 
@@ -216,104 +216,119 @@ TEST(Tangential, SpringInvariantUnderPairOrder) {
   EXPECT_GT(std::abs(pair_state(a.nl, a.p, 0, 1).ft), 1.0);
 }
 
-// History through neighbour rebuilds: a run that rebuilds with sort=true (which
-// reverses the pair's storage order) and a run whose pair crosses the periodic
-// boundary (and is rebuilt and re-sorted on the way) both reproduce, per gid, the
-// forces of an undisturbed reference run of the same relative motion.
+// History through neighbour rebuilds. A system of 20 independent pressed pairs
+// (random orientations, overlaps, tangential velocities and spins; no contacts between
+// pairs) is driven by compute_forces with positions moved by hand. The reference run
+// never rebuilds its list (it stays valid: relative motions are far below the skin,
+// and the minimum image handles positions that leave [0,1)). The test runs rebuild
+// with sort=true every few calls, which re-orders the particles (and reverses the
+// storage order of some pairs) and wraps positions across the boundary; per gid, the
+// forces and torques must equal the reference's. With many pairs the re-ordering and
+// crossings do not hinge on where the bin edges fall.
 class TangentialHistory : public ::testing::Test {
  protected:
-  static constexpr double dt = 1e-3;
-  static constexpr int calls = 300;
-  // Relative motion: gid 1 moves along t at w; both also drift by 'drift' (real).
-  std::vector<std::vector<Vec2>> run(Vec2 x0, Vec2 drift, int rebuild_every, bool* reordered,
-                                     bool* crossed, std::vector<double>* ft_hist) {
-    const double angle = -1.75, delta = 0.01, w = 0.06;
-    PairSetup ps = pressed_pair(angle, delta, w, x0);
-    {
-      auto v = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), ps.p.v);
-      const Vec2 dv = ps.h.inverse() * drift;
-      for (int i = 0; i < 2; ++i) { v(i, 0) += dv.x; v(i, 1) += dv.y; }
-      Kokkos::deep_copy(ps.p.v, v);
-      auto om = Kokkos::create_mirror_view(ps.p.omega);
-      om(0) = 0.05; om(1) = 0.02;
-      Kokkos::deep_copy(ps.p.omega, om);
+  static constexpr double dt = 1e-3, mu = 0.4, kn = 1000;
+  static constexpr int n_pairs = 20, calls = 300;
+
+  struct Run {
+    std::vector<std::vector<Vec2>> forces;  // per call: force of each gid, then torques
+    int reversed_pairs = 0;                 // pairs seen stored as (2m+1, 2m)
+    int crossed = 0;                        // particles whose wrapped cell changed
+    double max_ft_ratio = 0;                // max |f_t| / (mu kn delta0) over pairs and calls
+  };
+
+  static Run run(Vec2 drift, int rebuild_every) {
+    const Mat2 h{20, 0, 0, 20};
+    Rng rng(31337);
+    std::vector<Disk> d;
+    std::vector<double> delta0;
+    for (int m = 0; m < n_pairs; ++m) {
+      // Pair centres on a 5 x 4 grid (spacing 4 x 5), the last column and row
+      // straddling the periodic boundary.
+      const double cx = 4.0 * (m % 5) + 3.75, cy = 5.0 * (m / 5) + 4.8;
+      const double a = rng.uniform(0, 2 * kPi), dl = rng.uniform(0.005, 0.015);
+      const double w = rng.uniform(0.03, 0.08), dist = 0.9 - dl;
+      const Vec2 n = vec(std::cos(a), std::sin(a)), t = perp(n);
+      d.push_back({cx - 0.5 * dist * n.x, cy - 0.5 * dist * n.y, 0.5, drift.x, drift.y, rng.uniform(-0.05, 0.05)});
+      d.push_back({cx + 0.5 * dist * n.x, cy + 0.5 * dist * n.y, 0.4, drift.x + w * t.x, drift.y + w * t.y,
+                   rng.uniform(-0.05, 0.05)});
+      delta0.push_back(dl);
     }
+    Particles p = make_particles(h, d);
+    Cell cell;
+    cell.h = h;
+    NeighborList nl;
+    nl.skin = 0.3;
+    ContactParams c;
+    c.kn = kn; c.kt = 800; c.mu = mu;
+    build_neighbors(nl, p, cell, false);
     const ModelFlags fl{true, false, true, false};
-    std::vector<std::vector<Vec2>> forces;
-    if (reordered) *reordered = false;
-    if (crossed) *crossed = false;
-    const Snapshot s0 = snapshot(ps.p, ps.h);
+    const Snapshot s0 = snapshot(p, h);
+    Run out;
+    std::vector<char> reversed(n_pairs, 0), crossed(2 * n_pairs, 0);
     for (int k = 0; k < calls; ++k) {
-      if (rebuild_every > 0 && k > 0 && k % rebuild_every == 0) {
-        build_neighbors(ps.nl, ps.p, ps.cell, true);
-        auto gid = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), ps.p.gid);
-        if (reordered && gid(0) == 1) *reordered = true;
+      if (rebuild_every > 0 && k > 0 && k % rebuild_every == 0) build_neighbors(nl, p, cell, true);
+      compute_forces(fl, c, p, nl, cell, dt);
+      const Snapshot sn = snapshot(p, h);
+      std::vector<Vec2> row(sn.f);
+      for (int g = 0; g < 2 * n_pairs; ++g) row.push_back(vec(sn.torque[g], 0));
+      out.forces.push_back(row);
+      auto pi = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nl.pair_i);
+      auto pj = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nl.pair_j);
+      auto ft = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nl.ft);
+      auto gid = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.gid);
+      for (int q = 0; q < nl.n_pairs; ++q) {
+        const int a = gid(pi(q)), b = gid(pj(q));
+        if (a / 2 != b / 2) continue;  // not a pressed pair (only listed, never touching)
+        if (a > b) reversed[a / 2] = 1;
+        out.max_ft_ratio = std::max(out.max_ft_ratio, std::abs(ft(q)) / (mu * kn * delta0[a / 2]));
       }
-      compute_forces(fl, ps.c, ps.p, ps.nl, ps.cell, dt);
-      const Snapshot sn = snapshot(ps.p, ps.h);
-      forces.push_back({sn.f[0], sn.f[1], vec(sn.torque[0], sn.torque[1])});
-      if (ft_hist) ft_hist->push_back(pair_state(ps.nl, ps.p, 0, 1).ft);
-      if (crossed)
-        for (int g = 0; g < 2; ++g)
-          for (int d = 0; d < 2; ++d) {
-            const double a = d == 0 ? s0.s[g].x : s0.s[g].y, b = d == 0 ? sn.unwrapped[g].x : sn.unwrapped[g].y;
-            if (std::floor(a) != std::floor(b)) *crossed = true;
-          }
-      drift_positions(ps.p, dt);
+      for (int g = 0; g < 2 * n_pairs; ++g)
+        if (std::floor(s0.s[g].x) != std::floor(sn.unwrapped[g].x) ||
+            std::floor(s0.s[g].y) != std::floor(sn.unwrapped[g].y))
+          crossed[g] = 1;
+      drift_positions(p, dt);
     }
-    return forces;
+    for (char r : reversed) out.reversed_pairs += r;
+    for (char x : crossed) out.crossed += x;
+    return out;
   }
-  static void expect_same(const std::vector<std::vector<Vec2>>& a, const std::vector<std::vector<Vec2>>& b,
-                          double tol) {
-    ASSERT_EQ(a.size(), b.size());
-    for (size_t k = 0; k < a.size(); ++k)
-      for (int q = 0; q < 3; ++q) {
-        ASSERT_NEAR(a[k][q].x, b[k][q].x, tol) << "call " << k << " entry " << q;
-        ASSERT_NEAR(a[k][q].y, b[k][q].y, tol) << "call " << k << " entry " << q;
+
+  static void expect_same(const Run& a, const Run& b, double tol) {
+    ASSERT_EQ(a.forces.size(), b.forces.size());
+    for (size_t k = 0; k < a.forces.size(); ++k)
+      for (size_t q = 0; q < a.forces[k].size(); ++q) {
+        ASSERT_NEAR(a.forces[k][q].x, b.forces[k][q].x, tol) << "call " << k << " entry " << q;
+        ASSERT_NEAR(a.forces[k][q].y, b.forces[k][q].y, tol) << "call " << k << " entry " << q;
       }
   }
 };
 
 TEST_F(TangentialHistory, SurvivesSortedRebuild) {
-  // n points down from gid 0, so gid 1 lies in a lower bin: sorting puts it first.
-  std::vector<double> ft_ref;
-  const auto ref = run(vec(10, 10), vec(0, 0), 0, nullptr, nullptr, &ft_ref);
-  bool reordered = false;
-  const auto got = run(vec(10, 10), vec(0, 0), 7, &reordered, nullptr, nullptr);
-  EXPECT_TRUE(reordered) << "the sort did not reverse the pair's order; the test lost its point";
+  const Run ref = run(vec(0, 0), 0);
+  const Run got = run(vec(0, 0), 7);
+  std::printf("[history] sorted run: %d of %d pairs stored reversed; max |f_t| / (mu kn delta0) = %.3f\n",
+              got.reversed_pairs, n_pairs, ref.max_ft_ratio);
+  EXPECT_GT(got.reversed_pairs, 0) << "no pair changed storage order; the test lost its point";
+  EXPECT_EQ(ref.reversed_pairs, 0);
   expect_same(ref, got, kTol);
-  // The spring went through stick and slide in the run (|f_t| reached about mu kn delta).
-  double ftmax = 0;
-  for (double f : ft_ref) ftmax = std::max(ftmax, std::abs(f));
-  EXPECT_GT(ftmax, 0.95 * 0.4 * 1000 * 0.01);
+  // The springs went through stick and slide (|f_t| reached about mu kn delta).
+  EXPECT_GT(ref.max_ft_ratio, 0.95);
 }
 
-struct Crossing {
-  const char* name;
-  double x0, y0, vx, vy;
-};
-
-void PrintTo(const Crossing& c, std::ostream* os) { *os << c.name; }
-
-class TangentialCrossing : public TangentialHistory, public ::testing::WithParamInterface<Crossing> {};
-
-TEST_P(TangentialCrossing, SurvivesPeriodicBoundaryCrossing) {
-  const Crossing c = GetParam();
-  // Reference: same relative motion in the middle of the cell, never rebuilt.
-  const auto ref = run(vec(10, 10), vec(c.vx, c.vy), 0, nullptr, nullptr, nullptr);
-  // The pair drifts across a boundary; rebuilt (sorted) every 5 calls, so the list
-  // sees it straddling the boundary, on both sides, and stored in both orders.
-  bool reordered = false, crossed = false;
-  const auto got = run(vec(c.x0, c.y0), vec(c.vx, c.vy), 5, &reordered, &crossed, nullptr);
-  EXPECT_TRUE(crossed);
-  EXPECT_TRUE(reordered);
-  // Positions differ by a translation: round-off in s (|s| ~ 1, h = 20) only.
-  expect_same(ref, got, 1e-9);
+TEST_F(TangentialHistory, SurvivesPeriodicBoundaryCrossing) {
+  // All pairs drift at (2, 1.5) on top of their relative motion: over the run many
+  // particles cross the boundary (and pairs straddle it); rebuilt every 5 calls.
+  const Run ref = run(vec(2, 1.5), 0);
+  const Run got = run(vec(2, 1.5), 5);
+  std::printf("[history] crossing run: %d particles crossed, %d pairs stored reversed\n", got.crossed,
+              got.reversed_pairs);
+  EXPECT_GE(got.crossed, 10);
+  EXPECT_GT(got.reversed_pairs, 0);
+  // Wrapping subtracts exact integers from s, but the drift s += v dt then rounds at
+  // a different magnitude of s: positions differ by ~1e-16 per call, forces (~10, kn
+  // 1000) by up to ~1e-9 after 300 calls. A lost or mis-signed history is O(1).
+  expect_same(ref, got, 1e-8);
 }
-
-INSTANTIATE_TEST_SUITE_P(Cases, TangentialCrossing,
-                         ::testing::Values(Crossing{"AcrossX", 19.6, 10.0, 2.0, 0.5},
-                                           Crossing{"AcrossY", 10.7, 0.3, 0.0, -2.0}),
-                         [](const ::testing::TestParamInfo<Crossing>& info) { return std::string(info.param.name); });
 
 }  // namespace
