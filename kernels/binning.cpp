@@ -19,11 +19,11 @@ void bin_particles(Particles& p, const Cell& cell, real cutoff, Bins& bins) {
                              std::to_string(dem::min(w.x, w.y)));
   // Far more bins than particles only happens for an exploded cell; cap the count.
   const double cap = 4.0 * p.n + 16;
-  auto fit = [&](double width) {
-    const double k = std::floor(width / cutoff);
-    return k >= 3 ? int(std::min(k, cap)) : 1;
+  auto fit = [&](double width, double limit) {
+    const double k = std::min(std::floor(width / cutoff), limit);
+    return k >= 3 ? int(k) : 1;  // fewer than three bins: one bin, minimum image resolves copies
   };
-  const int nx = fit(w.x), ny = std::min(fit(w.y), std::max(1, int(cap / nx)));
+  const int nx = fit(w.x, cap), ny = fit(w.y, std::floor(cap / nx));
   bins.nx = nx; bins.ny = ny;
   if (int(bins.of.extent(0)) != p.n) {
     bins.of = View1<int>("bin_of", p.n);
