@@ -109,6 +109,8 @@ void BM_EnergyReduction(benchmark::State& st) {
 BENCHMARK(BM_EnergyReduction)->Apply(sizes);
 
 // Everything a biaxial step does, rebuilds amortised as in a run.
+}  // namespace
+
 void BM_BiaxialStep(benchmark::State& st) {
   auto& sim = system(int(st.range(0)));
   const long steps = 20;
@@ -122,12 +124,14 @@ void BM_BiaxialStep(benchmark::State& st) {
 }
 BENCHMARK(BM_BiaxialStep)->Apply(sizes);
 
-}  // namespace
-
 int main(int argc, char** argv) {
   Kokkos::initialize(argc, argv);
   int rc = 0;
   {
+    // DEM_BENCH_LARGE: also the whole step at 1e6 and 4e6 disks (tiling 20, 40), for GPUs.
+    if (std::getenv("DEM_BENCH_LARGE"))
+      benchmark::RegisterBenchmark("BM_BiaxialStep", BM_BiaxialStep)->Arg(20)->Arg(40)
+          ->Unit(benchmark::kMillisecond)->UseRealTime();
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv)) rc = 1;
     else benchmark::RunSpecifiedBenchmarks();
