@@ -249,6 +249,49 @@ TEST(NeighborListSkin, DiluteHugeCellMatchesBruteForce) {
   EXPECT_EXIT(std::exit(dilute_huge_cell_mismatches() == 0 ? 0 : 1), ::testing::ExitedWithCode(0), "");
 }
 
+// Dilute systems: few particles in cells many cutoffs wide, where a cap on the number
+// of bins (bins far outnumbering particles) may change the grid. Whatever the grid,
+// every direction must keep either >= 3 bins or a single one (with 2 bins the +-1
+// neighbour search would miss pairs across the inner bin edge). Touching pairs are
+// placed at random and across the lines s = 1/2 (the inner edge of a 2-bin grid) and
+// s = 1/3, 2/3; the list must equal the brute-force one.
+TEST(NeighborListSkin, DilutePairsAcrossBinEdges) {
+  const Mat2 cells[] = {{30, 0, 0, 10}, {10, 0, 0, 30}, {48, 0, 0, 8}, {24, 0, 0, 24}, {36, 5, 0, 9}};
+  Rng rng(8080);
+  int cases = 0;
+  for (const Mat2& h : cells)
+    for (int pairs : {3, 5, 8, 12}) {
+      std::vector<Disk> d;
+      for (int k = 0; k < pairs; ++k) {
+        Vec2 c = h * vec(rng.uniform(), rng.uniform());
+        const double a = rng.uniform(0, 2 * kPi);
+        if (k % 3 == 0) c = h * vec(rng.uniform(), 0.5);  // across s_y = 1/2
+        if (k % 3 == 1) c = h * vec(0.5, rng.uniform());  // across s_x = 1/2
+        if (k == 2) c = h * vec(1.0 / 3.0, 2.0 / 3.0);
+        d.push_back({c.x - 0.45 * std::cos(a), c.y - 0.45 * std::sin(a), 0.5});
+        d.push_back({c.x + 0.45 * std::cos(a), c.y + 0.45 * std::sin(a), 0.5});
+      }
+      Particles p = make_particles(h, d);
+      Cell cell;
+      cell.h = h;
+      NeighborList nl;
+      nl.skin = 0.2;
+      build_neighbors(nl, p, cell, true);
+      const auto got = list_pairs(nl, p);
+      const auto ref = brute_force_pairs(snapshot(p, h), h, 0.2);
+      ASSERT_GE(ref.size(), size_t(pairs));
+      EXPECT_TRUE(nl.bins.nx == 1 || nl.bins.nx >= 3) << "nx = " << nl.bins.nx;
+      EXPECT_TRUE(nl.bins.ny == 1 || nl.bins.ny >= 3) << "ny = " << nl.bins.ny;
+      for (const auto& pr : ref)
+        EXPECT_TRUE(got.count(pr)) << "cell {" << h.xx << "," << h.xy << "," << h.yx << "," << h.yy << "}, "
+                                   << 2 * pairs << " disks, bins " << nl.bins.nx << " x " << nl.bins.ny
+                                   << ": missing pair (" << pr.first << ", " << pr.second << ")";
+      EXPECT_EQ(got.size(), ref.size());
+      ++cases;
+    }
+  EXPECT_EQ(cases, 20);
+}
+
 // A cell too small for the cutoff is refused rather than producing a wrong list.
 TEST(NeighborListSkin, RejectsCellBelowTwiceTheCutoff) {
   std::vector<Disk> d = random_disks(10, {2.5, 0, 0, 2.5}, 5.0 / 3.0, 3);
