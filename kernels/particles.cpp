@@ -2,15 +2,19 @@
 
 namespace dem {
 
+// Outside the constructor: CUDA's extended lambdas cannot live in a constructor.
+void fill_identity(const View1<int>& v) {
+  Kokkos::parallel_for("dem::init_gid", Kokkos::RangePolicy<ExecSpace>(0, int(v.extent(0))),
+                       KOKKOS_LAMBDA(int i) { v(i) = i; });
+}
+
 Particles::Particles(int n_)
     : n(n_),
       s("s", n_), v("v", n_), a("a", n_), b("b", n_), s_ref("s_ref", n_), image("image", n_),
       theta("theta", n_), omega("omega", n_), alpha("alpha", n_), alpha3("alpha3", n_),
       radius("radius", n_), mass("mass", n_), inertia("inertia", n_),
       force("force", n_), torque("torque", n_), gid("gid", n_) {
-  auto g = gid;
-  Kokkos::parallel_for("dem::init_gid", Kokkos::RangePolicy<ExecSpace>(0, n_),
-                       KOKKOS_LAMBDA(int i) { g(i) = i; });
+  fill_identity(gid);
 }
 
 namespace {

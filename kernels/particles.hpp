@@ -23,6 +23,9 @@ struct Particles {
   void permute(const View1<int>& perm);
 };
 
+// v(i) = i.
+void fill_identity(const View1<int>& v);
+
 // Disk of radius r in 2D: m = rho pi r^2, J = m r^2 / 2 (SPEC).
 void set_disk_masses(Particles& p, real rho);
 
