@@ -94,6 +94,19 @@ int run_app(const std::string& args) {
   const int rc = std::system(cmd.c_str());
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
+
+// Runs the app with `args` and returns stdout+stderr; *rc gets the exit status.
+std::string app_output(const std::string& args, int* rc) {
+  const std::string cmd = std::string(DEM_BIAXIAL_EXE) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string text;
+  if (!p) { *rc = -1; return text; }
+  char buf[512];
+  while (fgets(buf, sizeof buf, p)) text += buf;
+  const int st = pclose(p);
+  *rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return text;
+}
 }  // namespace
 
 TEST(App, BadSceneWritesNothing) {
@@ -132,13 +145,8 @@ TEST(App, UnstableTimeStepStopsWithSnapshot) {
   TempDir d;
   const auto f = d.write("unstable.toml", "[sample]\nn = 400\n[numerics]\ndt_fraction = 1.0\n");
   const auto out = d.path / "out";
-  const std::string cmd = std::string(DEM_BIAXIAL_EXE) + " " + f + " -o " + out.string() + " --no-figures 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  ASSERT_NE(p, nullptr);
-  std::string text;
-  char buf[512];
-  while (fgets(buf, sizeof buf, p)) text += buf;
-  const int rc = pclose(p);
+  int rc = 0;
+  const std::string text = app_output(f + " -o " + out.string() + " --no-figures", &rc);
   EXPECT_NE(rc, 0);
   EXPECT_NE(text.find("numerical instability"), std::string::npos) << text;
   EXPECT_NE(text.find("at step"), std::string::npos) << text;
@@ -147,13 +155,9 @@ TEST(App, UnstableTimeStepStopsWithSnapshot) {
 }
 
 TEST(App, HelpListsOptions) {
-  const std::string cmd = std::string(DEM_BIAXIAL_EXE) + " --help";
-  FILE* p = popen(cmd.c_str(), "r");
-  ASSERT_NE(p, nullptr);
-  std::string text;
-  char buf[256];
-  while (fgets(buf, sizeof buf, p)) text += buf;
-  EXPECT_EQ(pclose(p), 0);
+  int rc = -1;
+  const std::string text = app_output("--help", &rc);
+  EXPECT_EQ(rc, 0);
   for (const char* opt : {"--output", "--threads", "--no-figures", "scene"})
     EXPECT_NE(text.find(opt), std::string::npos) << opt;
 }
