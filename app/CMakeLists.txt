@@ -1,7 +1,7 @@
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
-add_library(dem_app STATIC scene.cpp files.cpp state.cpp run.cpp)
+add_library(dem_app STATIC scene.cpp files.cpp state.cpp checkpoint_format.cpp checkpoint.cpp signals.cpp run.cpp)
 target_include_directories(dem_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dem_app PUBLIC dem_kernels tomlplusplus::tomlplusplus fmt::fmt)
 add_executable(dem_biaxial main.cpp)

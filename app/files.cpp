@@ -29,6 +29,11 @@ void write_atomic(const std::string& path, const std::string& content) {
   ::close(fd);
   if (std::rename(tmp.c_str(), path.c_str()) != 0)
     throw std::runtime_error(path + ": rename failed: " + std::strerror(errno));
+  // The rename itself is durable once the folder is synced.
+  const auto slash = path.find_last_of('/');
+  const std::string dir = slash == std::string::npos ? "." : path.substr(0, slash + 1);
+  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
+  if (dfd >= 0) { ::fsync(dfd); ::close(dfd); }
 }
 
 void ensure_writable_dir(const std::string& dir) {

@@ -1,14 +1,18 @@
 // dem-biaxial: runs a biaxial scene (preparation, isotropic compression, biaxial
-// loading) and writes results and figures into an output folder.
+// loading) and writes results and figures into an output folder; --resume continues
+// an interrupted run from its checkpoint.
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "checkpoint.hpp"
 #include "run.hpp"
 #include "scene.hpp"
+#include "signals.hpp"
 #include "types.hpp"
 
 #ifndef DEM_SOURCE_DIR
@@ -17,18 +21,31 @@
 
 int main(int argc, char** argv) {
   CLI::App cli{"dem-biaxial: periodic 2D DEM biaxial test (isotropic compression, then biaxial loading)"};
-  std::string scene_file, outdir;
+  std::string scene_file, outdir, resume;
   int threads = 0;
   bool no_figures = false;
-  cli.add_option("scene", scene_file, "Scene file (TOML), documented in docs/scene.md")->required();
+  cli.add_option("scene", scene_file, "Scene file (TOML), documented in docs/scene.md");
   cli.add_option("-o,--output", outdir, "Output folder (default: results/<scene name>)");
+  cli.add_option("--resume", resume, "Continue the interrupted run in this output folder from its checkpoint.bin");
   cli.add_option("--threads", threads, "Host threads for the OpenMP backend (default: all cores)")->check(CLI::Range(1, 4096));
   cli.add_flag("--no-figures", no_figures, "Do not draw figures at the end of the run");
   CLI11_PARSE(cli, argc, argv);
+  if (scene_file.empty() == resume.empty()) {
+    std::cerr << "error: give a scene file, or --resume OUTDIR (not both)\n" << cli.help();
+    return 2;
+  }
 
   app::Scene scene;
+  std::optional<app::ckpt::Records> checkpoint;
   try {
-    scene = app::load_scene(scene_file);
+    if (!resume.empty()) {
+      if (!outdir.empty() && outdir != resume) throw std::runtime_error("--resume continues in its own folder; drop -o");
+      outdir = resume;
+      checkpoint = app::read_checkpoint(app::checkpoint_path(resume));
+      scene = app::parse_scene(checkpoint->text("run.scene"), checkpoint->text("run.scene_file"));
+    } else {
+      scene = app::load_scene(scene_file);
+    }
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;
@@ -46,15 +63,23 @@ int main(int argc, char** argv) {
   for (auto& a : kargs) kargv.push_back(a.data());
   int kargc = int(kargv.size());
   Kokkos::initialize(kargc, kargv.data());
+  app::install_stop_handlers();
   int rc = 0;
   try {
     app::RunOptions opt;
     opt.outdir = outdir;
     opt.figures = !no_figures;
+    opt.resume = checkpoint ? &*checkpoint : nullptr;
     const std::string script = std::string(DEM_SOURCE_DIR) + "/scripts/figures.py";
     if (std::filesystem::exists(script)) opt.figure_script = script;
     if (std::filesystem::exists("/usr/bin/python3")) opt.python = "/usr/bin/python3";
     rc = app::run_biaxial(scene, opt);
+  } catch (const app::Interrupted& e) {
+    std::cerr << "\n" << e.what() << "\n";
+    rc = 128 + e.signal;
+  } catch (const app::ckpt::CheckpointError& e) {
+    std::cerr << "\nerror: " << e.what() << "\n";
+    rc = 2;
   } catch (const std::exception& e) {
     std::cerr << "\nerror: " << e.what() << "\n";
     rc = 1;

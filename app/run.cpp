@@ -6,12 +6,15 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <random>
 #include <sstream>
 
 #include <fmt/format.h>
 
+#include "checkpoint.hpp"
 #include "files.hpp"
+#include "signals.hpp"
 #include "simulation.hpp"
 #include "state.hpp"
 
@@ -38,23 +41,59 @@ const char* kHeader =
     "compression positive; stresses in units of sigma0, compression positive\n"
     "stage,step,time,eps11,eps22,epsv,s11,s22,s12,q_over_s0,e,z,z_no_rattlers,n_contacts,n_cohesive,n_broken,ke\n";
 
+// Row <-> the numbers a checkpoint keeps of it.
+constexpr size_t kRowValues = 16;
+std::vector<double> row_values(const Row& r) {
+  return {double(r.step), r.time, r.eps11, r.eps22, r.epsv, r.s11, r.s22, r.s12, r.q, r.e, r.z, r.z_nr,
+          double(r.contacts), double(r.cohesive), double(r.broken), r.ke};
+}
+Row row_from(const std::string& stage, const double* v) {
+  return {stage, long(v[0]), v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], v[9], v[10], v[11],
+          int(v[12]), int(v[13]), long(v[14]), v[15]};
+}
+
+// The protocol's stages in order; a checkpoint names the one it was taken in.
+enum class Stage : int32_t { Shake, Compress, Settle, Load, Done };
+const char* stage_name(Stage s) {
+  switch (s) {
+    case Stage::Shake: return "shake";
+    case Stage::Compress: return "compress";
+    case Stage::Settle: return "settle";
+    case Stage::Load: return "biaxial";
+    case Stage::Done: return "done";
+  }
+  return "?";
+}
+
 class Runner {
  public:
-  Runner(const Scene& sc, const RunOptions& opt) : sc_(sc), opt_(opt), start_(Clock::now()) {
+  Runner(const Scene& sc, const RunOptions& opt)
+      : sc_(sc), opt_(opt), start_(Clock::now()), last_progress_(start_) {
     tty_ = isatty(STDERR_FILENO);
   }
 
   int run() {
     // Everything that can fail on bad input happens before the output folder is touched.
-    if (!sc_.from_state.empty()) read_state(sc_.from_state, sim_, frame_);
-    else generate();
-    configure_numerics();
+    if (opt_.resume) {
+      restore(*opt_.resume);
+    } else {
+      if (!sc_.from_state.empty()) read_state(sc_.from_state, sim_, frame_);
+      else generate();
+      configure_numerics();
+    }
     ensure_writable_dir(opt_.outdir);
     ensure_writable_dir(opt_.outdir + "/state");
-    frame_.h_ref = frame_.s0.empty() ? sim_.cell.h : frame_.h_ref;
+    if (!opt_.resume) frame_.h_ref = frame_.s0.empty() ? sim_.cell.h : frame_.h_ref;
+    last_checkpoint_ = Clock::now();
     if (sc_.from_state.empty() && sc_.shake) shake();
     if (sc_.from_state.empty() && sc_.compress) compress();
-    if (sc_.biaxial) biaxial();
+    if (sc_.biaxial) {
+      settle_for_loading();
+      load();
+    }
+    stage_id_ = Stage::Done;
+    stage_ready_ = false;
+    checkpoint();
     finish();
     return 0;
   }
@@ -128,10 +167,56 @@ class Runner {
   }
 
   // --- stages ----------------------------------------------------------------
+  // Whether the run enters stage s: a resumed run skips the stages it had finished and
+  // re-enters the one it was in. *fresh: false when that stage's setup was done before
+  // the checkpoint (its loop state was restored with it).
+  bool enter(Stage s, bool* fresh) {
+    *fresh = true;
+    if (resume_at_) {
+      if (s < *resume_at_) return false;
+      *fresh = !(s == *resume_at_ && resume_ready_);
+      resume_at_.reset();
+    }
+    stage_id_ = s;
+    stage_ = stage_name(s);
+    stage_ready_ = true;
+    if (*fresh) { stage_step_ = 0; stage_t0_ = double(sim_.time); }
+    return true;
+  }
+
+  // End of a stage: the checkpoint says the next one starts from its setup.
+  void end_stage() {
+    stage_id_ = Stage(int32_t(stage_id_) + 1);
+    stage_ready_ = false;
+    checkpoint();
+  }
+
   void shake() {
-    stage_ = "shake";
-    sim_.model = {false, false, false, false};
-    sim_.contact.mu = 0; sim_.contact.f0 = 0; sim_.contact.zeta = 0;
+    bool fresh;
+    if (!enter(Stage::Shake, &fresh)) return;
+    if (fresh) {
+      sim_.model = {false, false, false, false};
+      sim_.contact.mu = 0; sim_.contact.f0 = 0; sim_.contact.zeta = 0;
+      random_velocities();
+      sim_.cell.mode[0] = sim_.cell.mode[1] = sim_.cell.mode[2] = sim_.cell.mode[3] = Control::Strain;
+      sim_.cell.rate = Mat2{};
+      sim_.initialize();
+    }
+    const long steps = long(std::ceil(sc_.shake_time / sim_.dt));
+    const long every = std::max(1L, steps / 20);
+    while (stage_step_ < steps) {
+      advance();
+      ++stage_step_;
+      if (stage_step_ % every == 0) record();
+      progress(fmt::format("t {:.1f} / {:.1f}", double(stage_step_) * sim_.dt, sc_.shake_time),
+               double(stage_step_) / steps);
+      step_done();
+    }
+    end_stage();
+  }
+
+  // Zero-mean Gaussian velocities with the scene's rms speed (seeded: seed + 1).
+  void random_velocities() {
     std::mt19937_64 rng(uint64_t(sc_.seed) + 1);
     std::normal_distribution<double> G(0, 1);
     const int n = sim_.p.n;
@@ -155,105 +240,116 @@ class Runner {
       v(i, 0) = sv.x; v(i, 1) = sv.y;
     }
     Kokkos::deep_copy(sim_.p.v, v);
-    sim_.cell.mode[0] = sim_.cell.mode[1] = sim_.cell.mode[2] = sim_.cell.mode[3] = Control::Strain;
-    sim_.cell.rate = Mat2{};
-    sim_.initialize();
-    const long steps = long(std::ceil(sc_.shake_time / sim_.dt));
-    const long every = std::max(1L, steps / 20);
-    for (long k = 0; k < steps; ++k) {
-      advance();
-      if ((k + 1) % every == 0) record();
-      progress(fmt::format("t {:.1f} / {:.1f}", double(k + 1) * sim_.dt, sc_.shake_time), double(k + 1) / steps);
-    }
   }
 
   // Runs until stress, kinetic energy and unbalanced force meet the scene's criteria.
-  void settle(const std::string& name) {
-    stage_ = name;
-    const double t0 = double(sim_.time);
+  void settle() {
     const long check = 200;
-    long k = 0;
     for (;;) {
       advance();
-      ++k;
-      if (k % check) continue;
-      const Mat2 st = sim_.last.stress();
-      const double ds = std::max(std::abs(st.xx / sc_.sigma0 - 1), std::abs(st.yy / sc_.sigma0 - 1));
-      const auto en = dem::energies(sim_.p, sim_.nl, sim_.cell, sim_.contact);
-      const double ke = double(en.kinetic_translation + en.kinetic_rotation);
-      const double ker = en.elastic > 0 ? ke / double(en.elastic) : 1;
-      const double unb = double(dem::unbalanced_force(sim_.p, sim_.nl, sim_.cell, sim_.contact));
-      if (k % (check * 10) == 0) record();
-      progress(fmt::format("|S/s0-1| {:.1e} ke/el {:.1e} unb {:.1e}", ds, ker, unb),
-               -1);
-      if (ds < sc_.stress_tolerance && ker < sc_.ke_ratio && unb < sc_.unbalanced) break;
-      if (double(sim_.time) - t0 > sc_.max_time) {
-        log(fmt::format("{}: equilibrium criteria not met after time {} (|S/s0-1| {:.2e}, ke/el {:.2e}, unb {:.2e}); "
-                        "continuing", name, sc_.max_time, ds, ker, unb));
-        break;
-      }
+      ++stage_step_;
+      if (stage_step_ % check == 0 && equilibrated()) break;
+      step_done();
     }
     record();
   }
 
-  void compress() {
-    sim_.model = {false, false, false, true};
-    sim_.contact.mu = 0; sim_.contact.f0 = 0; sim_.contact.zeta = real(sc_.zeta);
-    stress_control_cell(true, sc_.cell_mass, sc_.cell_damping);
-    sim_.cell.max_strain_rate = real(sc_.max_strain_rate);
-    sim_.initialize();
-    settle("compress");
-    sim_.cell.max_strain_rate = 0;
+  bool equilibrated() {
+    const Mat2 st = sim_.last.stress();
+    const double ds = std::max(std::abs(st.xx / sc_.sigma0 - 1), std::abs(st.yy / sc_.sigma0 - 1));
+    const auto en = dem::energies(sim_.p, sim_.nl, sim_.cell, sim_.contact);
+    const double ke = double(en.kinetic_translation + en.kinetic_rotation);
+    const double ker = en.elastic > 0 ? ke / double(en.elastic) : 1;
+    const double unb = double(dem::unbalanced_force(sim_.p, sim_.nl, sim_.cell, sim_.contact));
+    if (stage_step_ % 2000 == 0) record();
+    progress(fmt::format("|S/s0-1| {:.1e} ke/el {:.1e} unb {:.1e}", ds, ker, unb), -1);
+    if (ds < sc_.stress_tolerance && ker < sc_.ke_ratio && unb < sc_.unbalanced) return true;
+    if (double(sim_.time) - stage_t0_ > sc_.max_time) {
+      log(fmt::format("{}: equilibrium criteria not met after time {} (|S/s0-1| {:.2e}, ke/el {:.2e}, unb {:.2e}); "
+                      "continuing", stage_, sc_.max_time, ds, ker, unb));
+      return true;
+    }
+    return false;
   }
 
-  void biaxial() {
-    sim_.model = {true, sc_.cohesion > 0, true, sc_.zeta > 0};
-    sim_.contact.mu = real(sc_.mu);
-    sim_.contact.f0 = real(sc_.cohesion * sc_.sigma0);  // <d> = 1
-    sim_.contact.zeta = real(sc_.zeta);
-    const bool resumed_loading = frame_.stage == "biaxial";
-    if (!resumed_loading) {
+  void compress() {
+    bool fresh;
+    if (!enter(Stage::Compress, &fresh)) return;
+    if (fresh) {
+      sim_.model = {false, false, false, true};
+      sim_.contact.mu = 0; sim_.contact.f0 = 0; sim_.contact.zeta = real(sc_.zeta);
+      stress_control_cell(true, sc_.cell_mass, sc_.cell_damping);
+      sim_.cell.max_strain_rate = real(sc_.max_strain_rate);
+      sim_.initialize();
+    }
+    settle();
+    sim_.cell.max_strain_rate = 0;
+    end_stage();
+  }
+
+  // Bonds every contact and re-equilibrates at sigma0, then takes the strain reference
+  // (skipped when the run starts from a snapshot taken during loading).
+  void settle_for_loading() {
+    bool fresh;
+    if (!enter(Stage::Settle, &fresh)) return;
+    if (fresh) {
+      sim_.model = {true, sc_.cohesion > 0, true, sc_.zeta > 0};
+      sim_.contact.mu = real(sc_.mu);
+      sim_.contact.f0 = real(sc_.cohesion * sc_.sigma0);  // <d> = 1
+      sim_.contact.zeta = real(sc_.zeta);
+      if (frame_.stage == "biaxial") {
+        sim_.initialize();
+        end_stage();
+        return;
+      }
       stress_control_cell(true, sc_.cell_mass, sc_.cell_damping);
       sim_.initialize();
       if (sc_.cohesion > 0) sim_.make_contacts_cohesive();
-      if (sc_.reequilibrate) settle("settle");
-      iso_ = measure();
-      set_strain_reference();
-      frame_.stage = "biaxial";
-      write_state(opt_.outdir + "/state", "iso", sim_, frame_);
-    } else {
-      sim_.initialize();
     }
-    stage_ = "biaxial";
-    stress_control_cell(false, sc_.biaxial_cell_mass, sc_.biaxial_cell_damping);
-    sim_.cell.rate.xx = real(-sc_.inertial_number * frame_.h_ref.xx);  // I = epsdot <d> sqrt(rho/sigma0)
-    sim_.cell.apply_rates();
+    if (sc_.reequilibrate) settle();
+    iso_ = measure();
+    set_strain_reference();
+    frame_.stage = "biaxial";
+    write_state(opt_.outdir + "/state", "iso", sim_, frame_);
+    end_stage();
+  }
+
+  void load() {
+    bool fresh;
+    if (!enter(Stage::Load, &fresh)) return;
     std::vector<double> snaps = sc_.snapshots;
     std::sort(snaps.begin(), snaps.end());
-    size_t next_snap = 0;
-    double next_out = 0;
-    while (next_snap < snaps.size() && snaps[next_snap] <= eps11() + 1e-12) ++next_snap;
+    if (fresh) {
+      stress_control_cell(false, sc_.biaxial_cell_mass, sc_.biaxial_cell_damping);
+      sim_.cell.rate.xx = real(-sc_.inertial_number * frame_.h_ref.xx);  // I = epsdot <d> sqrt(rho/sigma0)
+      sim_.cell.apply_rates();
+      next_snap_ = 0;
+      next_out_ = 0;
+      while (next_snap_ < snaps.size() && snaps[next_snap_] <= eps11() + 1e-12) ++next_snap_;
+    }
     const double e_end = sc_.final_strain;
     for (;;) {
       advance();
       const double e = eps11();
-      if (e >= next_out - 1e-12 || e >= e_end) {
+      if (e >= next_out_ - 1e-12 || e >= e_end) {
         const Row& row = record();
-        next_out = e + sc_.output_strain;
+        next_out_ = e + sc_.output_strain;
         lateral_err_max_ = std::max(lateral_err_max_, std::abs(row.s22 - 1));
         if (row.q > peak_q_) {
           peak_q_ = row.q; peak_eps_ = row.eps11;
           write_state(opt_.outdir + "/state", "peak", sim_, frame_);
         }
       }
-      if (next_snap < snaps.size() && e >= snaps[next_snap] - 1e-12) {
-        write_state(opt_.outdir + "/state", fmt::format("eps{:05.2f}", 100 * snaps[next_snap]), sim_, frame_);
-        ++next_snap;
+      if (next_snap_ < snaps.size() && e >= snaps[next_snap_] - 1e-12) {
+        write_state(opt_.outdir + "/state", fmt::format("eps{:05.2f}", 100 * snaps[next_snap_]), sim_, frame_);
+        ++next_snap_;
       }
       progress(fmt::format("eps11 {:.2f}% / {:.2f}%", 100 * e, 100 * e_end), e / e_end);
       if (e >= e_end) break;
+      step_done();
     }
     write_state(opt_.outdir + "/state", "final", sim_, frame_);
+    end_stage();
   }
 
   void set_strain_reference() {
@@ -266,6 +362,89 @@ class Runner {
       frame_.s0[2 * gid(i)] = s(i, 0) + img(i, 0);
       frame_.s0[2 * gid(i) + 1] = s(i, 1) + img(i, 1);
     }
+  }
+
+  // --- checkpoints -------------------------------------------------------------
+  // After every step's output: a checkpoint when one is due or a stop was requested.
+  void step_done() {
+    const int sig = stop_signal();
+    const bool due_steps = sc_.checkpoint_steps > 0 && sim_.steps % sc_.checkpoint_steps == 0;
+    const bool due_time = sc_.checkpoint_minutes > 0 &&
+                          std::chrono::duration<double>(Clock::now() - last_checkpoint_).count() >=
+                              60 * sc_.checkpoint_minutes;
+    if (!(sig || due_steps || due_time)) return;
+    checkpoint();
+    if (sig)
+      throw Interrupted(sig, fmt::format("stopped by signal {} in stage {} at step {}; checkpoint {}; resume with: "
+                                         "dem-biaxial --resume {}",
+                                         sig, stage_, sim_.steps, checkpoint_path(opt_.outdir), opt_.outdir));
+  }
+
+  void checkpoint() {
+    ckpt::Records r;
+    put_simulation(r, sim_, frame_);
+    r.put_text("run.scene", sc_.text);
+    r.put_text("run.scene_file", sc_.file);
+    r.put_text("run.backend", dem::ExecSpace::name());
+    r.put_scalar("run.threads", int32_t(dem::ExecSpace().concurrency()));
+    r.put_scalar("run.stage", int32_t(stage_id_));
+    r.put_scalar("run.stage_ready", int32_t(stage_ready_));
+    r.put("run.counters", std::vector<int64_t>{stage_step_, int64_t(next_snap_)}, {2});
+    r.put("run.reals",
+          std::vector<double>{stage_t0_, next_out_, peak_q_, peak_eps_, lateral_err_max_, total_mass_, solid_area_,
+                              wall_seconds()},
+          {8});
+    std::vector<double> rows;
+    std::string stages;
+    for (const Row& row : rows_) {
+      const auto v = row_values(row);
+      rows.insert(rows.end(), v.begin(), v.end());
+      stages += row.stage + "\n";
+    }
+    r.put("run.rows", rows, {rows_.size(), kRowValues});
+    r.put_text("run.row_stages", stages);
+    r.put("run.iso", row_values(iso_), {kRowValues});
+    r.put_text("run.csv", csv_);
+    write_checkpoint(checkpoint_path(opt_.outdir), r);
+    last_checkpoint_ = Clock::now();
+  }
+
+  void restore(const ckpt::Records& r) {
+    get_simulation(r, sim_, frame_);
+    const int32_t st = r.scalar<int32_t>("run.stage");
+    if (st < int32_t(Stage::Shake) || st > int32_t(Stage::Done)) r.fail("record 'run.stage' out of range");
+    resume_at_ = Stage(st);
+    resume_ready_ = r.scalar<int32_t>("run.stage_ready") != 0;
+    const auto c = r.get<int64_t>("run.counters", 1);
+    const auto x = r.get<double>("run.reals", 1);
+    const auto rows = r.get<double>("run.rows", 2);
+    const auto iso = r.get<double>("run.iso", 1);
+    std::istringstream stages(r.text("run.row_stages"));
+    if (c.size() != 2 || x.size() != 8 || iso.size() != kRowValues || rows.size() % kRowValues)
+      r.fail("run records have the wrong size");
+    stage_step_ = c[0];
+    next_snap_ = size_t(c[1]);
+    stage_t0_ = x[0]; next_out_ = x[1]; peak_q_ = x[2]; peak_eps_ = x[3]; lateral_err_max_ = x[4];
+    total_mass_ = x[5]; solid_area_ = x[6]; wall_before_ = x[7];
+    for (size_t k = 0; k < rows.size(); k += kRowValues) {
+      std::string name;
+      if (!std::getline(stages, name)) r.fail("record 'run.row_stages' is short");
+      rows_.push_back(row_from(name, &rows[k]));
+    }
+    iso_ = row_from("settle", iso.data());
+    csv_ = r.text("run.csv");
+    const std::string backend = r.text("run.backend");
+    const int32_t threads = r.scalar<int32_t>("run.threads");
+    if (backend != dem::ExecSpace::name() || threads != dem::ExecSpace().concurrency())
+      log(fmt::format("note: the checkpoint was written by {} with {} threads, this run uses {} with {}; the "
+                      "continuation differs from an uninterrupted run at round-off level",
+                      backend, threads, dem::ExecSpace::name(), dem::ExecSpace().concurrency()));
+    progress_steps_ = sim_.steps;
+    log(fmt::format("resuming at step {} (stage {})", sim_.steps, stage_name(*resume_at_)));
+  }
+
+  double wall_seconds() const {
+    return wall_before_ + std::chrono::duration<double>(Clock::now() - start_).count();
   }
 
   // One step, with a periodic check for a blown-up integration: a non-finite stress or
@@ -358,7 +537,7 @@ class Runner {
 
   void finish() {
     if (tty_) std::fprintf(stderr, "\r\033[K");
-    const double wall = std::chrono::duration<double>(Clock::now() - start_).count();
+    const double wall = wall_seconds();
     toml::table sum;
     sum.insert("particles", sim_.p.n);
     sum.insert("iso", toml::table{{"e", iso_.e}, {"z", iso_.z}, {"z_no_rattlers", iso_.z_nr},
@@ -414,6 +593,16 @@ class Runner {
   dem::Simulation sim_;
   RunFrame frame_;
   std::string stage_ = "setup";
+  Stage stage_id_ = Stage::Shake;
+  bool stage_ready_ = false;          // the stage's setup is done, its loop state valid
+  long stage_step_ = 0;               // steps taken in the current stage
+  double stage_t0_ = 0;               // time at the start of the current stage
+  size_t next_snap_ = 0;              // loading: next snapshot strain (index)
+  double next_out_ = 0;               // loading: strain of the next timeseries row
+  std::optional<Stage> resume_at_;    // a resumed run re-enters this stage
+  bool resume_ready_ = false;
+  double wall_before_ = 0;            // wall time before the resumed checkpoint
+  Clock::time_point last_checkpoint_{};
   std::vector<Row> rows_;
   std::string csv_;
   Row iso_{};

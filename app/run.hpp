@@ -1,8 +1,10 @@
 // The biaxial protocol: sample generation, shaking, isotropic compression, biaxial
-// loading. Writes timeseries.csv, summary.json and state/ into the output folder.
+// loading. Writes timeseries.csv, summary.json, state/ and checkpoint.bin into the
+// output folder.
 #pragma once
 #include <string>
 
+#include "checkpoint_format.hpp"
 #include "scene.hpp"
 
 namespace app {
@@ -12,7 +14,11 @@ struct RunOptions {
   bool figures = true;
   std::string figure_script;  // scripts/figures.py, found next to the executable's source
   std::string python = "python3";  // Debian's /usr/bin/python3 (matplotlib) where present
+  const ckpt::Records* resume = nullptr;  // continue from this checkpoint
 };
+
+// Where a run keeps its checkpoint.
+inline std::string checkpoint_path(const std::string& outdir) { return outdir + "/checkpoint.bin"; }
 
 // Returns the process exit code.
 int run_biaxial(const Scene& scene, const RunOptions& opt);

@@ -117,14 +117,19 @@ class Reader {
 }  // namespace
 
 Scene load_scene(const std::string& path) {
-  {
-    std::ifstream probe(path);
-    if (!probe) throw SceneError(path + ": cannot open scene file");
-  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw SceneError(path + ": cannot open scene file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_scene(text.str(), path);
+}
+
+Scene parse_scene(const std::string& text, const std::string& path) {
   Scene sc;
   sc.file = path;
+  sc.text = text;
   try {
-    sc.raw = toml::parse_file(path);
+    sc.raw = toml::parse(text, path);
   } catch (const toml::parse_error& e) {
     std::ostringstream os;
     os << path << ":" << e.source().begin.line << ": syntax error: " << e.description();
@@ -188,8 +193,10 @@ Scene load_scene(const std::string& path) {
   auto* st = rd.section(root, "start", {"from_state"});
   rd.string(st, "start", "from_state", sc.from_state);
 
-  auto* out = rd.section(root, "output", {"progress_seconds"});
+  auto* out = rd.section(root, "output", {"progress_seconds", "checkpoint_minutes", "checkpoint_steps"});
   rd.number(out, "output", "progress_seconds", sc.progress_seconds, 0, inf, true);
+  rd.number(out, "output", "checkpoint_minutes", sc.checkpoint_minutes, 0, inf);
+  rd.integer(out, "output", "checkpoint_steps", sc.checkpoint_steps, 0, 1L << 62);
 
   sc.n = int(n); sc.seed = seed; sc.sort_every = int(sort_every);
   if (!sc.from_state.empty()) {

@@ -15,7 +15,8 @@ struct SceneError : std::runtime_error {
 
 struct Scene {
   std::string file;
-  toml::table raw;  // the parsed file, echoed into summary.json
+  std::string text;  // the file as read (kept in checkpoints)
+  toml::table raw;   // the parsed file, echoed into summary.json
 
   // [sample]
   int n = 2500;
@@ -67,9 +68,13 @@ struct Scene {
 
   // [output]
   double progress_seconds = 10; // log period when stderr is not a terminal
+  double checkpoint_minutes = 10;  // wall-clock period of checkpoints (0: none by time)
+  long checkpoint_steps = 0;       // step period of checkpoints (0: none by steps)
 };
 
 // Reads and validates a scene; throws SceneError naming file, line and key.
 Scene load_scene(const std::string& path);
+// The same for scene text; `path` names it in messages and anchors relative paths.
+Scene parse_scene(const std::string& text, const std::string& path);
 
 }  // namespace app

@@ -82,6 +82,31 @@ if(DEM_SERIAL_BUILD_DIR)
     ENVIRONMENT "OMP_WAIT_POLICY=passive" TIMEOUT 120)
 endif()
 
+# Determinism: the same executable on the same thread count gives the same bits run to
+# run (tolerance 0). On Serial this is the whole claim; on OpenMP it holds because every
+# reduction splits its range statically by thread count (no atomics in the sums), so
+# only a change of thread count or backend changes the summation order (bounded above).
+foreach(threads 1 2)
+  add_test(NAME trajectory_omp_${threads}_threads_run_to_run
+    COMMAND ${CMAKE_COMMAND}
+      -DEXE_A=$<TARGET_FILE:dem_trajectory> -DENV_A=OMP_NUM_THREADS=${threads}
+      -DEXE_B=$<TARGET_FILE:dem_trajectory> -DENV_B=OMP_NUM_THREADS=${threads}
+      -DCOMPARE=$<TARGET_FILE:dem_trajectory_compare> -DTOL=0
+      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/trajectory_run_to_run_${threads}
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_trajectories.cmake)
+  set_tests_properties(trajectory_omp_${threads}_threads_run_to_run PROPERTIES
+    ENVIRONMENT "OMP_WAIT_POLICY=passive" TIMEOUT 120)
+endforeach()
+if(DEM_SERIAL_BUILD_DIR)
+  add_test(NAME trajectory_serial_run_to_run
+    COMMAND ${CMAKE_COMMAND}
+      -DEXE_A=${DEM_SERIAL_BUILD_DIR}/tests/dem-trajectory -DEXE_B=${DEM_SERIAL_BUILD_DIR}/tests/dem-trajectory
+      -DCOMPARE=$<TARGET_FILE:dem_trajectory_compare> -DTOL=0
+      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/trajectory_serial_run_to_run
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_trajectories.cmake)
+  set_tests_properties(trajectory_serial_run_to_run PROPERTIES TIMEOUT 120)
+endif()
+
 # Test directories of other parts of the project (present in some checkouts).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/analysis/CMakeLists.txt AND TARGET dem_analysis)
   add_subdirectory(analysis)

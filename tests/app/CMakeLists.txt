@@ -6,3 +6,18 @@ if(TARGET dem_app)
   add_dependencies(dem_app_tests dem_biaxial)
   gtest_discover_tests(dem_app_tests DISCOVERY_TIMEOUT 60)
 endif()
+
+# Checkpoint and restart: interrupted (SIGKILL, SIGTERM) and resumed runs repeat the
+# uninterrupted one byte for byte; damaged checkpoints are refused.
+if(TARGET dem_biaxial)
+  add_test(NAME app_resume_after_kill_and_term
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/resume.sh $<TARGET_FILE:dem_biaxial> ${CMAKE_CURRENT_BINARY_DIR}/resume)
+  set_tests_properties(app_resume_after_kill_and_term PROPERTIES TIMEOUT 300)
+endif()
+
+# The checkpoint format and the solver state's round trip through it.
+if(TARGET dem_app)
+  add_executable(dem_checkpoint_tests ${PROJECT_SOURCE_DIR}/tests/main.cpp test_checkpoint.cpp)
+  target_link_libraries(dem_checkpoint_tests PRIVATE dem_app GTest::gtest)
+  gtest_discover_tests(dem_checkpoint_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OMP_PROC_BIND=false")
+endif()

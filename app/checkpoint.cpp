@@ -1,0 +1,239 @@
+#include "checkpoint.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "files.hpp"
+
+namespace app {
+
+using ckpt::CheckpointError;
+using ckpt::Records;
+using dem::Mat2;
+using dem::real;
+
+namespace {
+
+// Kokkos int is int32_t; the file names the width.
+template <class T> using Stored = std::conditional_t<std::is_same_v<T, int>, int32_t, T>;
+
+template <class V>
+void put_view(Records& r, const std::string& name, const V& v) {
+  using T = typename V::non_const_value_type;
+  auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), v);
+  const size_t n = v.extent(0);
+  std::vector<Stored<T>> out;
+  if constexpr (V::rank == 1) {
+    for (size_t i = 0; i < n; ++i) out.push_back(h(i));
+    r.put(name, out, {n});
+  } else {
+    for (size_t i = 0; i < n; ++i) { out.push_back(h(i, 0)); out.push_back(h(i, 1)); }
+    r.put(name, out, {n, 2});
+  }
+}
+
+// Host copy of a record with the expected leading extent (rank 2: n x 2).
+template <class T, int Rank>
+std::vector<Stored<T>> get_host(const Records& r, const std::string& name, uint64_t n) {
+  const auto& rec = r.at(name, ckpt::type_of<Stored<T>>(), Rank);
+  if (rec.shape[0] != n || (Rank == 2 && rec.shape[1] != 2))
+    r.fail("record '" + name + "' has " + std::to_string(rec.shape[0]) + " rows, expected " + std::to_string(n));
+  return r.get<Stored<T>>(name, Rank);
+}
+
+template <class V>
+V to_view(const std::vector<Stored<typename V::non_const_value_type>>& d, const std::string& label, size_t n) {
+  V v(label, n);
+  auto h = Kokkos::create_mirror_view(v);
+  for (size_t i = 0; i < n; ++i) {
+    if constexpr (V::rank == 1) h(i) = d[i];
+    else { h(i, 0) = d[2 * i]; h(i, 1) = d[2 * i + 1]; }
+  }
+  Kokkos::deep_copy(v, h);
+  return v;
+}
+
+template <class V>
+V get_view(const Records& r, const std::string& name, size_t n) {
+  return to_view<V>(get_host<typename V::non_const_value_type, int(V::rank)>(r, name, n), name, n);
+}
+
+std::vector<real> mats(std::initializer_list<Mat2> ms) {
+  std::vector<real> v;
+  for (const Mat2& m : ms) v.insert(v.end(), {m.xx, m.xy, m.yx, m.yy});
+  return v;
+}
+Mat2 mat_at(const std::vector<real>& v, size_t k) { return {v[4 * k], v[4 * k + 1], v[4 * k + 2], v[4 * k + 3]}; }
+
+// Offsets of a CSR structure: 0 .. total, non-decreasing.
+void check_offsets(const Records& r, const std::string& name, const std::vector<int32_t>& off, int total) {
+  if (off.front() != 0 || off.back() != total) r.fail("record '" + name + "' does not span the pair list");
+  for (size_t k = 1; k < off.size(); ++k)
+    if (off[k] < off[k - 1]) r.fail("record '" + name + "' decreases at " + std::to_string(k));
+}
+void check_range(const Records& r, const std::string& name, const std::vector<int32_t>& v, int hi) {
+  for (size_t k = 0; k < v.size(); ++k)
+    if (v[k] < 0 || v[k] >= hi) r.fail("record '" + name + "' entry " + std::to_string(k) + " out of range");
+}
+
+}  // namespace
+
+void put_simulation(Records& r, const dem::Simulation& sim, const RunFrame& frame) {
+  r.put_scalar("real_bytes", int32_t(sizeof(real)));
+  const auto& p = sim.p;
+  r.put_scalar("p.n", int32_t(p.n));
+  put_view(r, "p.s", p.s); put_view(r, "p.v", p.v); put_view(r, "p.a", p.a); put_view(r, "p.b", p.b);
+  put_view(r, "p.s_ref", p.s_ref); put_view(r, "p.image", p.image);
+  put_view(r, "p.theta", p.theta); put_view(r, "p.omega", p.omega);
+  put_view(r, "p.alpha", p.alpha); put_view(r, "p.alpha3", p.alpha3);
+  put_view(r, "p.radius", p.radius); put_view(r, "p.mass", p.mass); put_view(r, "p.inertia", p.inertia);
+  put_view(r, "p.force", p.force); put_view(r, "p.torque", p.torque); put_view(r, "p.gid", p.gid);
+
+  const auto& nl = sim.nl;
+  r.put_scalar("nl.n_pairs", int32_t(nl.n_pairs));
+  r.put_scalar("nl.builds", int32_t(nl.builds));
+  r.put("nl.reals", std::vector<real>{nl.skin, nl.r_max}, {2});
+  r.put("nl.h_ref", mats({nl.h_ref}), {4});
+  put_view(r, "nl.offsets", nl.offsets); put_view(r, "nl.pair_i", nl.pair_i); put_view(r, "nl.pair_j", nl.pair_j);
+  put_view(r, "nl.t_offsets", nl.t_offsets); put_view(r, "nl.t_pairs", nl.t_pairs);
+  put_view(r, "nl.ft", nl.ft); put_view(r, "nl.cohesive", nl.cohesive); put_view(r, "nl.touching", nl.touching);
+  put_view(r, "nl.fij", nl.fij);
+
+  const auto& c = sim.cell;
+  r.put("cell.mats", mats({c.h, c.hd, c.hdd, c.hddd, c.rate, c.sigma_ext}), {6, 4});
+  r.put("cell.mode", std::vector<int32_t>{int32_t(c.mode[0]), int32_t(c.mode[1]), int32_t(c.mode[2]), int32_t(c.mode[3])}, {4});
+  r.put("cell.reals", std::vector<real>{c.mass, c.damping, c.max_strain_rate}, {3});
+
+  const auto& k = sim.contact;
+  r.put("contact", std::vector<real>{k.kn, k.kt, k.mu, k.f0, k.zeta}, {5});
+  const auto& m = sim.model;
+  r.put("model", std::vector<int32_t>{m.friction, m.cohesion, m.rotation, m.damping}, {4});
+  r.put_scalar("scheme", int32_t(sim.scheme));
+  r.put_scalar("sort_every", int32_t(sim.sort_every));
+  r.put("dt_time", std::vector<real>{sim.dt, sim.time}, {2});
+  r.put("counters", std::vector<int64_t>{sim.steps, sim.bonds_broken}, {2});
+  const auto& l = sim.last;
+  r.put("last.stress", mats({l.stress_contact, l.stress_kinetic}), {2, 4});
+  r.put("last.ints", std::vector<int32_t>{l.contacts, l.cohesive, l.broken}, {3});
+  r.put_scalar("last.fn_sum", l.fn_sum);
+
+  r.put_text("frame.stage", frame.stage);
+  r.put("frame.h_ref", mats({frame.h_ref}), {4});
+  r.put("frame.s0", frame.s0, {frame.s0.size()});
+}
+
+void get_simulation(const Records& r, dem::Simulation& out, RunFrame& frame_out) {
+  const int32_t rb = r.scalar<int32_t>("real_bytes");
+  if (rb != int32_t(sizeof(real)))
+    r.fail("written by a " + std::string(rb == 4 ? "float" : "double") + " build; this build uses " +
+           (sizeof(real) == 4 ? "float" : "double"));
+  const int32_t n = r.scalar<int32_t>("p.n");
+  if (n < 1) r.fail("record 'p.n' out of range");
+  const int32_t np = r.scalar<int32_t>("nl.n_pairs");
+  if (np < 0) r.fail("record 'nl.n_pairs' out of range");
+
+  // Index arrays are checked on the host before anything reaches the kernels.
+  const auto gid = get_host<int, 1>(r, "p.gid", size_t(n));
+  check_range(r, "p.gid", gid, n);
+  std::vector<char> seen(size_t(n), 0);
+  for (int32_t g : gid)
+    if (seen[size_t(g)]++) r.fail("record 'p.gid' repeats " + std::to_string(g));
+  const auto off = get_host<int, 1>(r, "nl.offsets", size_t(n) + 1);
+  const auto toff = get_host<int, 1>(r, "nl.t_offsets", size_t(n) + 1);
+  const auto pi = get_host<int, 1>(r, "nl.pair_i", size_t(np));
+  const auto pj = get_host<int, 1>(r, "nl.pair_j", size_t(np));
+  const auto tp = get_host<int, 1>(r, "nl.t_pairs", size_t(np));
+  check_offsets(r, "nl.offsets", off, np);
+  check_offsets(r, "nl.t_offsets", toff, np);
+  check_range(r, "nl.pair_i", pi, n);
+  check_range(r, "nl.pair_j", pj, n);
+  check_range(r, "nl.t_pairs", tp, np);
+
+  dem::Simulation sim;
+  using dem::View1;
+  using dem::View2;
+  auto& p = sim.p;
+  p = dem::Particles(n);
+  p.s = get_view<View2<real>>(r, "p.s", n); p.v = get_view<View2<real>>(r, "p.v", n);
+  p.a = get_view<View2<real>>(r, "p.a", n); p.b = get_view<View2<real>>(r, "p.b", n);
+  p.s_ref = get_view<View2<real>>(r, "p.s_ref", n); p.image = get_view<View2<int>>(r, "p.image", n);
+  p.theta = get_view<View1<real>>(r, "p.theta", n); p.omega = get_view<View1<real>>(r, "p.omega", n);
+  p.alpha = get_view<View1<real>>(r, "p.alpha", n); p.alpha3 = get_view<View1<real>>(r, "p.alpha3", n);
+  p.radius = get_view<View1<real>>(r, "p.radius", n); p.mass = get_view<View1<real>>(r, "p.mass", n);
+  p.inertia = get_view<View1<real>>(r, "p.inertia", n);
+  p.force = get_view<View2<real>>(r, "p.force", n); p.torque = get_view<View1<real>>(r, "p.torque", n);
+  p.gid = to_view<View1<int>>(gid, "gid", n);
+
+  auto& nl = sim.nl;
+  nl.n_pairs = np;
+  nl.builds = r.scalar<int32_t>("nl.builds");
+  const auto nr = get_host<real, 1>(r, "nl.reals", 2);
+  nl.skin = nr[0]; nl.r_max = nr[1];
+  nl.h_ref = mat_at(get_host<real, 1>(r, "nl.h_ref", 4), 0);
+  nl.offsets = to_view<View1<int>>(off, "nl_offsets", n + 1);
+  nl.t_offsets = to_view<View1<int>>(toff, "nl_toffsets", n + 1);
+  nl.pair_i = to_view<View1<int>>(pi, "pair_i", np);
+  nl.pair_j = to_view<View1<int>>(pj, "pair_j", np);
+  nl.t_pairs = to_view<View1<int>>(tp, "t_pairs", np);
+  nl.ft = get_view<View1<real>>(r, "nl.ft", np); nl.cohesive = get_view<View1<int>>(r, "nl.cohesive", np);
+  nl.touching = get_view<View1<int>>(r, "nl.touching", np); nl.fij = get_view<View2<real>>(r, "nl.fij", np);
+
+  auto& c = sim.cell;
+  const auto cm = r.get<real>("cell.mats", 2);
+  if (cm.size() != 24) r.fail("record 'cell.mats' has the wrong size");
+  c.h = mat_at(cm, 0); c.hd = mat_at(cm, 1); c.hdd = mat_at(cm, 2); c.hddd = mat_at(cm, 3);
+  c.rate = mat_at(cm, 4); c.sigma_ext = mat_at(cm, 5);
+  const auto mode = get_host<int, 1>(r, "cell.mode", 4);
+  for (int k = 0; k < 4; ++k) {
+    if (mode[size_t(k)] != int(dem::Control::Strain) && mode[size_t(k)] != int(dem::Control::Stress))
+      r.fail("record 'cell.mode' out of range");
+    c.mode[k] = dem::Control(mode[size_t(k)]);
+  }
+  const auto cr = get_host<real, 1>(r, "cell.reals", 3);
+  c.mass = cr[0]; c.damping = cr[1]; c.max_strain_rate = cr[2];
+
+  const auto k = get_host<real, 1>(r, "contact", 5);
+  sim.contact = {k[0], k[1], k[2], k[3], k[4]};
+  const auto m = get_host<int, 1>(r, "model", 4);
+  sim.model = {m[0] != 0, m[1] != 0, m[2] != 0, m[3] != 0};
+  const int32_t scheme = r.scalar<int32_t>("scheme");
+  if (scheme != int(dem::Integrator::Gear) && scheme != int(dem::Integrator::Verlet)) r.fail("record 'scheme' out of range");
+  sim.scheme = dem::Integrator(scheme);
+  sim.sort_every = r.scalar<int32_t>("sort_every");
+  const auto dt = get_host<real, 1>(r, "dt_time", 2);
+  sim.dt = dt[0]; sim.time = dt[1];
+  const auto cnt = get_host<int64_t, 1>(r, "counters", 2);
+  sim.steps = long(cnt[0]); sim.bonds_broken = long(cnt[1]);
+  const auto ls = r.get<real>("last.stress", 2);
+  if (ls.size() != 8) r.fail("record 'last.stress' has the wrong size");
+  sim.last.stress_contact = mat_at(ls, 0); sim.last.stress_kinetic = mat_at(ls, 1);
+  const auto li = get_host<int, 1>(r, "last.ints", 3);
+  sim.last.contacts = li[0]; sim.last.cohesive = li[1]; sim.last.broken = li[2];
+  sim.last.fn_sum = r.scalar<real>("last.fn_sum");
+
+  RunFrame frame;
+  frame.stage = r.text("frame.stage");
+  frame.h_ref = mat_at(get_host<real, 1>(r, "frame.h_ref", 4), 0);
+  frame.s0 = r.get<double>("frame.s0", 1);
+  if (!frame.s0.empty() && frame.s0.size() != 2 * size_t(n)) r.fail("record 'frame.s0' has the wrong size");
+
+  out = sim;
+  frame_out = frame;
+}
+
+void write_checkpoint(const std::string& path, const Records& r) { write_atomic(path, ckpt::encode(r)); }
+
+Records read_checkpoint(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw CheckpointError(path + ": cannot open checkpoint");
+  std::ostringstream os;
+  os << in.rdbuf();
+  return ckpt::decode(os.str(), path);
+}
+
+}  // namespace app
