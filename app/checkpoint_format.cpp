@@ -6,7 +6,6 @@ namespace {
 
 constexpr char kMagic[8] = {'D', 'E', 'M', '2', 'D', 'C', 'K', 'P'};
 constexpr uint32_t kByteOrder = 0x01020304;
-constexpr size_t kHeaderBytes = 8 + 4 + 4 + 8 + 8;
 
 uint64_t fnv1a(const char* p, size_t n) {
   uint64_t h = 1469598103934665603ULL;
@@ -101,6 +100,10 @@ std::string encode(const Records& rs) {
     if (r.type == Type::Text) append(payload, uint64_t(r.data.size()));
     payload += r.data;
   }
+  return seal(payload);
+}
+
+std::string seal(const std::string& payload) {
   std::string out(kMagic, 8);
   append(out, kVersion);
   append(out, kByteOrder);

@@ -20,6 +20,7 @@
 namespace app::ckpt {
 
 constexpr uint32_t kVersion = 1;
+constexpr size_t kHeaderBytes = 8 + 4 + 4 + 8 + 8;
 
 struct CheckpointError : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -77,6 +78,8 @@ class Records {
 };
 
 std::string encode(const Records& r);
+// Header (with checksum) + payload: a complete file around a payload.
+std::string seal(const std::string& payload);
 // `source` names the file in error messages.
 Records decode(const std::string& bytes, const std::string& source);
 
