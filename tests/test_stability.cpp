@@ -1,0 +1,951 @@
+
+
+
+
+// Numerical stability at the extremes of the parameter space. Every test checks a
+// number against physics (an analytic result, a conservation law, a brute-force
+// reference or a bound derived from the integrator's theory); the criterion is stated
+// next to each test. The systems are small (2 to 64 disks), so the suite runs on one
+// thread (see tests/CMakeLists.txt); the measured numbers are printed ("[stability]")
+// and recorded in docs/stability.md.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "helpers.hpp"
+
+using namespace dem;
+using namespace dem::test;
+
+namespace {
+
+// ---------------------------------------------------------------------------------
+// Shared: a small dense packing under isotropic stress sigma0 = 1.
+// ---------------------------------------------------------------------------------
+
+double total_mass(const Simulation& sim) {
+  const Snapshot sn = snapshot(sim.p, sim.cell.h);
+  double m = 0;
+  for (double x : sn.mass) m += x;
+  return m;
+}
+
+// Both diagonal components stress-controlled at sigma0 (the app's compression cell:
+// m_h = mass_ratio x total mass, eta = damping_ratio x 2 sqrt(m_h kn)).
+void stress_control(Simulation& sim, double sigma0, double mass_ratio, double damping_ratio) {
+  Cell& c = sim.cell;
+  c.mode[0] = c.mode[3] = Control::Stress;
+  c.mode[1] = c.mode[2] = Control::Strain;
+  c.rate = Mat2{};
+  c.sigma_ext = {real(sigma0), 0, 0, real(sigma0)};
+  c.mass = real(mass_ratio * total_mass(sim));
+  c.damping = real(damping_ratio * 2 * std::sqrt(double(c.mass) * sim.contact.kn));
+}
+
+struct SettleResult {
+  long steps = 0;
+  bool converged = false;
+  double stress_err = 0, ke_ratio = 0, unbalanced = 0;
+  double max_rel_overlap = 0;
+  double max_ke = 0;          // largest kinetic energy seen at a check
+  bool finite = true;
+};
+
+bool finite_state(const Simulation& sim) {
+  const Mat2 st = sim.last.stress();
+  return std::isfinite(double(st.xx + st.xy + st.yx + st.yy)) && std::isfinite(double(sim.cell.h.det()));
+}
+
+// Runs until the app's equilibrium criteria hold (checked every 200 steps, see
+// docs/physics.md): max_k |Sigma_kk / sigma0 - 1| < 1e-3, kinetic / elastic energy
+// < 1e-5, mean resultant / mean contact force < 1e-3.
+SettleResult settle(Simulation& sim, double sigma0, long max_steps) {
+  SettleResult r;
+  for (long k = 1; k <= max_steps; ++k) {
+    sim.step();
+    if (k % 200) continue;
+    r.steps = k;
+    if (!finite_state(sim)) { r.finite = false; return r; }
+    const Mat2 st = sim.last.stress();
+    r.stress_err = std::max(std::abs(st.xx / sigma0 - 1), std::abs(st.yy / sigma0 - 1));
+    const Energies e = energies(sim.p, sim.nl, sim.cell, sim.contact);
+    const double ke = e.kinetic_translation + e.kinetic_rotation;
+    r.max_ke = std::max(r.max_ke, ke);
+    r.ke_ratio = e.elastic > 0 ? ke / e.elastic : 1;
+    r.unbalanced = unbalanced_force(sim.p, sim.nl, sim.cell, sim.contact);
+    if (r.stress_err < 1e-3 && r.ke_ratio < 1e-5 && r.unbalanced < 1e-3) { r.converged = true; break; }
+  }
+  r.max_rel_overlap = max_relative_overlap(sim.p, sim.nl, sim.cell);
+  return r;
+}
+
+// Sets every velocity (and the Gear derivatives above the acceleration) to zero: a new
+// stage starts from the previous equilibrium at rest. Without it, a rattler (a disk
+// without contacts, which no damper reaches) keeps the kinetic energy it had, while the
+// elastic energy drops as 1 / kappa, and kinetic / elastic grows tenfold per stage.
+void quench(Simulation& sim) {
+  Kokkos::deep_copy(sim.p.v, real(0)); Kokkos::deep_copy(sim.p.b, real(0));
+  Kokkos::deep_copy(sim.p.omega, real(0)); Kokkos::deep_copy(sim.p.alpha3, real(0));
+  sim.cell.hd = Mat2{}; sim.cell.hddd = Mat2{};
+}
+
+// Sets the stiffness kn = kt = kappa (sigma0 = <d> = 1) and the time step
+// dt = dt_fraction * contact time; the cell damping follows the new kn.
+void set_stiffness(Simulation& sim, double kappa, double dt_fraction, double cell_damping_ratio = 0.1) {
+  sim.contact.kn = real(kappa);
+  sim.contact.kt = real(kappa);
+  sim.cell.damping = real(cell_damping_ratio * 2 * std::sqrt(double(sim.cell.mass) * kappa));
+  sim.dt = real(dt_fraction) * sim.contact_time();
+}
+
+// 8 x 8 = 64 disks, r_max / r_min = 5/3, on a jittered grid at packing fraction 0.80,
+// frictionless with damping zeta = 0.5 (rattlers lose their energy in few collisions), compressed isotropically to sigma0 = 1 at
+// kappa = 100 (cheap: few steps per time unit), then re-settled at each stiffness of
+// `kappas` in turn (each from the previous equilibrium: the overlaps shrink by the
+// stiffness ratio while the contact network barely changes, so every stage settles in
+// a number of contact times that does not depend on kappa). on_level is called at
+// each equilibrium.
+template <class F>
+Simulation packing_chain(const std::vector<double>& kappas, F&& on_level, double zeta = 0.1, double dtf = 0.1, int nx = 8) {
+  std::vector<Disk> d = grid_disks(nx, nx, {1, 0, 0, 1}, 5.0 / 3.0, 0.1, 0.0, 31337);
+  const double L = std::sqrt(total_disk_area(d) / 0.80);
+  for (auto& x : d) { x.x *= L; x.y *= L; }
+  Simulation sim = make_sim({real(L), 0, 0, real(L)}, d, 100, 0.1);
+  sim.model = {false, false, false, true};
+  sim.contact.mu = 0; sim.contact.f0 = 0; sim.contact.zeta = real(zeta);
+  sim.scheme = Integrator::Gear;
+  sim.sort_every = 10;
+  stress_control(sim, 1.0, 1.0, 0.1);
+  sim.cell.max_strain_rate = 0.01;  // as the app: the loose grid collapses slowly
+  set_stiffness(sim, 100, dtf);
+  sim.initialize();
+  SettleResult r = settle(sim, 1.0, 200000);
+  sim.cell.max_strain_rate = 0;
+  on_level(100.0, sim, r);
+  for (double kappa : kappas) {
+    if (kappa <= 100) continue;
+    set_stiffness(sim, kappa, dtf);
+    quench(sim);
+    sim.initialize();
+    r = settle(sim, 1.0, 100000);
+    on_level(kappa, sim, r);
+  }
+  return sim;
+}
+
+// ---------------------------------------------------------------------------------
+// 1. Stiffness number kappa = kn / (sigma0 <d>) from 1e2 to 1e6.
+// ---------------------------------------------------------------------------------
+// A frictionless packing at equilibrium under sigma0 carries a mean contact force
+// <f> = 2 p A / sum_c l_c (the isotropic part of the Love-Weber stress, p = sigma0), i.e.
+// of order sigma0 <d>, so its overlaps are delta = f / kn ~ sigma0 <d> / kn: they scale
+// as 1 / kappa at a fixed contact network. Criteria at each kappa:
+//  - equilibrium reached (the app's criteria, which include |Sigma_kk/sigma0 - 1| < 1e-3);
+//  - R = max relative overlap / (sigma0 <d> / kn) is O(1): 1 <= R <= 30 (the largest
+//    force of ~130 contacts is a few times the mean, and it is measured relative to the
+//    smaller radius, >= r_min = 0.375 <d>); and R is kappa-independent (the 1 / kappa
+//    scaling): it changes by less than 60 % per decade (at kappa = 100 the overlaps are
+//    5 % of a radius and the network still adapts) and by less than 5 % per decade from
+//    kappa = 1e5 on;
+//  - the mean overlap equals <f> / kn with <f> from the stress identity above within 2 %;
+//  - energy bounded: the elastic energy sum kn delta^2 / 2 lies between N_c <f>^2 / (2 kn)
+//    (Cauchy-Schwarz) and 3 times that (force distributions have <f^2> / <f>^2 < 3), and
+//    the kinetic energy never exceeded the elastic energy stored at the start of the
+//    stage plus the work sigma0 |dA| the cell can do (bounded by 10 x the stored energy).
+struct OverlapStats {
+  double max_rel = 0, mean = 0, mean_force_from_stress = 0, elastic = 0, f2_over_f_sq = 0;
+  int contacts = 0;
+};
+
+OverlapStats overlap_stats(const Simulation& sim) {
+  const Snapshot sn = snapshot(sim.p, sim.cell.h);
+  auto pi = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.nl.pair_i);
+  auto pj = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.nl.pair_j);
+  auto gid = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.p.gid);
+  OverlapStats o;
+  double sum_delta = 0, sum_l = 0, sum_f2 = 0;
+  for (int k = 0; k < sim.nl.n_pairs; ++k) {
+    const int a = gid(pi(k)), b = gid(pj(k));
+    const Vec2 l = branch(sim.cell.h, sn.s[a], sn.s[b]);
+    const double dist = norm(l), delta = sn.radius[a] + sn.radius[b] - dist;
+    if (delta < 0) continue;
+    ++o.contacts;
+    sum_delta += delta;
+    sum_l += dist;
+    sum_f2 += double(sim.contact.kn) * delta * double(sim.contact.kn) * delta;
+    o.max_rel = std::max(o.max_rel, delta / std::min(sn.radius[a], sn.radius[b]));
+  }
+  const Mat2 st = sim.last.stress_contact;
+  const double p = 0.5 * (st.xx + st.yy);
+  o.mean = sum_delta / o.contacts;
+  o.mean_force_from_stress = 2 * p * sim.cell.area() / sum_l;
+  o.elastic = energies(sim.p, sim.nl, sim.cell, sim.contact).elastic;
+  const double fmean = double(sim.contact.kn) * o.mean;
+  o.f2_over_f_sq = (sum_f2 / o.contacts) / (fmean * fmean);
+  return o;
+}
+
+class StiffnessNumber : public ::testing::TestWithParam<double> {};
+
+TEST_P(StiffnessNumber, OverlapScalesAsOneOverKappaAtImposedStress) {
+  const double target = GetParam();
+  std::vector<double> kappas;
+  for (double k = 100; k <= target * 1.001; k *= 10) kappas.push_back(k);
+  double R100 = 0, R_prev = 0;
+  double e_start = 0;
+  packing_chain(kappas, [&](double kappa, Simulation& sim, const SettleResult& r) {
+    SCOPED_TRACE("kappa = " + std::to_string(kappa));
+    const OverlapStats o = overlap_stats(sim);
+    const double scale = 1.0 / kappa;  // sigma0 <d> / kn
+    const double R = o.max_rel / scale;
+    if (kappa == 100) R100 = R;
+    const double R_step = R_prev > 0 ? R / R_prev : 1;
+    R_prev = R;
+    std::printf("[stability] kappa %.0e: %s after %ld steps, |S/s0-1| %.1e, ke/el %.1e, unb %.1e; "
+                "max rel overlap %.3e = %.2f sigma0<d>/kn (R/R(100) %.3f, per decade %.3f), mean overlap kn/<f> %.4f, "
+                "<f^2>/<f>^2 %.3f, max ke / stored %.2f\n",
+                kappa, r.converged ? "settled" : "NOT settled", r.steps, r.stress_err, r.ke_ratio, r.unbalanced,
+                o.max_rel, R, R / R100, R_step, o.mean * kappa / o.mean_force_from_stress, o.f2_over_f_sq,
+                e_start > 0 ? r.max_ke / e_start : 0.0);
+    EXPECT_TRUE(r.finite);
+    EXPECT_TRUE(r.converged);
+    EXPECT_LT(r.stress_err, 1e-3);
+    EXPECT_GE(R, 1.0);
+    EXPECT_LE(R, 30.0);
+    // 1 / kappa scaling: R changes by less than 60 % per decade, and by less than 5 % per
+    // decade from kappa = 1e5 on (overlaps below 1e-4 radii: the rigid limit, where the
+    // contact network no longer changes).
+    EXPECT_NEAR(R_step, 1.0, 0.6);
+    if (kappa >= 1e5) EXPECT_NEAR(R_step, 1.0, 0.05);
+    EXPECT_NEAR(o.mean * kappa / o.mean_force_from_stress, 1.0, 0.02);
+    EXPECT_GE(o.f2_over_f_sq, 1.0);
+    EXPECT_LE(o.f2_over_f_sq, 3.0);
+    if (e_start > 0) EXPECT_LE(r.max_ke, 10 * e_start);
+    // Stored elastic energy at the start of the next stage (same overlaps, kn x 10).
+    e_start = 10 * o.elastic;
+  });
+}
+
+INSTANTIATE_TEST_SUITE_P(Kappa, StiffnessNumber, ::testing::Values(1e2, 1e3, 1e4, 1e5, 1e6),
+                         [](const ::testing::TestParamInfo<double>& info) {
+                           return "kappa_1e" + std::to_string(int(std::lround(std::log10(info.param))));
+                         });
+
+// ---------------------------------------------------------------------------------
+// 2. Time step near the stability limit of each integrator.
+// ---------------------------------------------------------------------------------
+// A bonded (cohesive), frictionless, undamped pair of equal disks oscillating about its
+// equilibrium overlap delta_eq = F0 / kn with amplitude A0 = 0.2 delta_eq never opens,
+// so the contact is an exact linear spring: x'' = -omega^2 x, omega = sqrt(kn / m_eff),
+// and the contact time of Simulation::contact_time() is tc = pi / omega. The linear
+// stability limits are therefore exact:
+//  - velocity Verlet: omega dt < 2, dt / tc < 2 / pi = 0.6366;
+//  - Gear 4-value (1/6, 5/6, 1, 1/3): the spectral radius of its amplification matrix
+//    on x'' = -omega^2 x exceeds 1 for omega dt > sqrt(2) (computed below from the
+//    matrix, as the reference), dt / tc < sqrt(2) / pi = 0.4502.
+// Criteria: at 0.9 x the limit the amplitude stays bounded over 4000 steps (Verlet: by
+// its invariant, |x| <= A0 / sqrt(1 - (omega dt)^2 / 4); Gear is dissipative there: no
+// growth) and the bond holds; at 1.1 x the limit the amplitude grows by more than 10x
+// (the bond breaks) within 200 steps; the limit measured by bisection on the kernels
+// equals the analytic one within 1 %.
+
+// Growth factor per step of Gear on x'' = -h^2 x (dt = 1): power iteration.
+double gear_growth(double h) {
+  const double c0 = 1.0 / 6, c1 = 5.0 / 6, c3 = 1.0 / 3;
+  double x[4] = {1, 0.3, -0.2, 0.1}, lg = 0;
+  const int n = 20000;
+  for (int k = 0; k < n; ++k) {
+    x[0] += x[1] + x[2] / 2 + x[3] / 6; x[1] += x[2] + x[3] / 2; x[2] += x[3];
+    const double acc = -h * h * x[0], d = acc - x[2];
+    x[0] += c0 / 2 * d; x[1] += c1 / 2 * d; x[2] = acc; x[3] += 3 * c3 * d;
+    const double nrm = std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2] + x[3] * x[3]);
+    for (double& y : x) y /= nrm;
+    lg += std::log(nrm);
+  }
+  return std::exp(lg / n);
+}
+
+double gear_limit_omega_dt() {
+  double lo = 0.5, hi = 2.0;
+  for (int it = 0; it < 30; ++it) {
+    const double m = 0.5 * (lo + hi);
+    (gear_growth(m) > 1 + 1e-7 ? hi : lo) = m;
+  }
+  return lo;
+}
+
+// With viscous damping x'' = -h^2 x - 2 zeta h x' (dt = 1), the force evaluated where
+// each scheme evaluates it: Gear at the predicted state, Verlet at the half-step
+// velocity of its kick-drift. Growth factor per step by power iteration.
+double damped_growth(Integrator scheme, double h, double zeta) {
+  const int n = 4000;
+  double lg = 0;
+  if (scheme == Integrator::Gear) {
+    const double c0 = 1.0 / 6, c1 = 5.0 / 6, c3 = 1.0 / 3;
+    double x[4] = {1, 0.3, -0.2, 0.1};
+    for (int k = 0; k < n; ++k) {
+      x[0] += x[1] + x[2] / 2 + x[3] / 6; x[1] += x[2] + x[3] / 2; x[2] += x[3];
+      const double acc = -h * h * x[0] - 2 * zeta * h * x[1], d = acc - x[2];
+      x[0] += c0 / 2 * d; x[1] += c1 / 2 * d; x[2] = acc; x[3] += 3 * c3 * d;
+      const double nrm = std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2] + x[3] * x[3]);
+      if (nrm == 0) return 0;
+      for (double& y : x) y /= nrm;
+      lg += std::log(nrm);
+    }
+  } else {
+    double x = 1, v = 0.3, a = -0.5;
+    for (int k = 0; k < n; ++k) {
+      v += a / 2; x += v; a = -h * h * x - 2 * zeta * h * v; v += a / 2;
+      const double nrm = std::sqrt(x * x + v * v + a * a);
+      if (nrm == 0) return 0;
+      x /= nrm; v /= nrm; a /= nrm;
+      lg += std::log(nrm);
+    }
+  }
+  return std::exp(lg / n);
+}
+
+// The smallest omega dt at which the growth factor exceeds 1 (scan, then bisection).
+double damped_limit(Integrator scheme, double zeta) {
+  double lo = 0.02, hi = 3.0;
+  for (double h = 0.02; h < 3.0; h += 0.02)
+    if (damped_growth(scheme, h, zeta) > 1 + 1e-6) { lo = h - 0.02; hi = h; break; }
+  for (int it = 0; it < 25; ++it) {
+    const double m = 0.5 * (lo + hi);
+    (damped_growth(scheme, m, zeta) > 1 + 1e-6 ? hi : lo) = m;
+  }
+  return lo;
+}
+
+struct PairRun {
+  double max_amp_first = 0, max_amp_last = 0;  // max |delta - delta_eq| / A0 over the first / last quarter
+  bool broken = false;
+  long steps = 0;
+};
+
+PairRun bonded_pair(Integrator scheme, double dt_fraction, long steps, double stop_amp = 1e300, double zeta = 0) {
+  const double r = 0.5, kn = 1000, f0 = 1, delta_eq = f0 / kn, a0 = 0.2 * delta_eq;
+  std::vector<Disk> d(2);
+  d[0] = {10, 10, r};
+  d[1] = {10 + 2 * r - (delta_eq + a0), 10, r};
+  Simulation sim = make_sim({20, 0, 0, 20}, d, kn, 0.1);
+  sim.model = {false, true, false, zeta > 0};
+  sim.contact.f0 = real(f0); sim.contact.zeta = real(zeta); sim.contact.mu = 0;
+  sim.scheme = scheme;
+  sim.initialize();
+  if (sim.make_contacts_cohesive() != 1) ADD_FAILURE() << "pair not bonded";
+  sim.initialize();
+  sim.dt = real(dt_fraction) * sim.contact_time();
+  PairRun out;
+  for (long k = 0; k < steps; ++k) {
+    sim.step();
+    out.steps = k + 1;
+    if (sim.bonds_broken > 0 || sim.last.cohesive == 0) { out.broken = true; break; }
+    const double amp = std::abs(sim.last.fn_sum / kn - delta_eq) / a0;
+    if (!std::isfinite(amp)) { out.broken = true; break; }
+    if (k < steps / 4) out.max_amp_first = std::max(out.max_amp_first, amp);
+    if (k >= steps - steps / 4) out.max_amp_last = std::max(out.max_amp_last, amp);
+    if (amp > stop_amp) break;
+  }
+  if (out.broken) out.max_amp_last = std::numeric_limits<double>::infinity();
+  return out;
+}
+
+// Bisection on the kernels: unstable when the amplitude reaches 5 A0 (or the bond
+// breaks) within 4000 steps.
+double measured_limit(Integrator scheme, double lo, double hi, double zeta = 0) {
+  for (int it = 0; it < 14; ++it) {
+    const double m = 0.5 * (lo + hi);
+    const PairRun r = bonded_pair(scheme, m, 4000, 5.0, zeta);
+    (r.broken || std::max(r.max_amp_first, r.max_amp_last) > 5.0 ? hi : lo) = m;
+  }
+  return 0.5 * (lo + hi);
+}
+
+TEST(TimeStepLimit, VerletBinaryContact) {
+  const double limit = 2 / kPi;
+  const PairRun below = bonded_pair(Integrator::Verlet, 0.9 * limit, 4000);
+  const double h = 0.9 * 2, amp_bound = 1 / std::sqrt(1 - h * h / 4);
+  const PairRun above = bonded_pair(Integrator::Verlet, 1.1 * limit, 200, 10.0);
+  const double measured = measured_limit(Integrator::Verlet, 0.3, 0.9);
+  std::printf("[stability] Verlet pair: dt/tc = 0.9 x limit: amplitude %.3f (first quarter) %.3f (last), bound %.3f; "
+              "1.1 x limit: %s after %ld steps; limit measured %.5f, analytic 2/pi = %.5f\n",
+              below.max_amp_first, below.max_amp_last, amp_bound, above.broken ? "bond broken" : "grew",
+              above.steps, measured, limit);
+  EXPECT_FALSE(below.broken);
+  EXPECT_LE(below.max_amp_last, amp_bound * 1.001);
+  EXPECT_LE(below.max_amp_first, amp_bound * 1.001);
+  EXPECT_TRUE(above.broken || above.max_amp_last > 10);
+  EXPECT_NEAR(measured / limit, 1, 0.01);
+}
+
+TEST(TimeStepLimit, GearBinaryContact) {
+  const double h_limit = gear_limit_omega_dt(), limit = h_limit / kPi;
+  EXPECT_NEAR(h_limit, std::sqrt(2.0), 1e-3);  // the amplification matrix's limit
+  const PairRun below = bonded_pair(Integrator::Gear, 0.9 * limit, 4000);
+  const PairRun above = bonded_pair(Integrator::Gear, 1.1 * limit, 200, 10.0);
+  const double measured = measured_limit(Integrator::Gear, 0.3, 0.9);
+  std::printf("[stability] Gear pair: omega dt limit of the amplification matrix %.5f; dt/tc = 0.9 x limit: amplitude "
+              "%.3f (first quarter) %.3e (last); 1.1 x limit: %s after %ld steps; limit measured %.5f, analytic "
+              "%.5f\n",
+              h_limit, below.max_amp_first, below.max_amp_last, above.broken ? "bond broken" : "grew", above.steps,
+              measured, limit);
+  EXPECT_FALSE(below.broken);
+  EXPECT_LE(below.max_amp_last, below.max_amp_first);  // no growth (Gear damps below its limit)
+  EXPECT_LE(below.max_amp_first, 1.5);
+  EXPECT_TRUE(above.broken || above.max_amp_last > 10);
+  EXPECT_NEAR(measured / limit, 1, 0.01);
+}
+
+// With viscous normal damping the limits move: the damper's force depends on the
+// velocity, which Gear takes from its predictor and Verlet from the half step. For the
+// pair (zeta of the pair's own mode) the limits from the linear maps above are, in
+// omega dt: Gear 1.094 (zeta 0.1), 0.482 (zeta 0.5), against sqrt(2) undamped; Verlet
+// 1.810 (zeta 0.1), 1.236 (zeta 0.5), against 2. As dt / tc: Gear 0.348 and 0.153,
+// Verlet 0.576 and 0.393.
+// Criterion: the limit measured on the kernels (bisection, as above) equals the linear
+// map's within 1 %. (Consequence for packings: Gear with zeta = 0.5 at dt = tc / 10
+// exceeds its limit for the packing's highest modes, omega_max ~ 2.5 omega_pair; a
+// 64-disk packing then never settles, with kinetic / elastic energy stuck near 0.3.)
+struct DampedLimitCase {
+  const char* name;
+  Integrator scheme;
+  double zeta;
+};
+void PrintTo(const DampedLimitCase& c, std::ostream* os) { *os << c.name; }
+
+class TimeStepLimitDamped : public ::testing::TestWithParam<DampedLimitCase> {};
+
+TEST_P(TimeStepLimitDamped, MeasuredLimitMatchesLinearMap) {
+  const DampedLimitCase c = GetParam();
+  const double h_limit = damped_limit(c.scheme, c.zeta), limit = h_limit / kPi;
+  const double measured = measured_limit(c.scheme, 0.02, 1.0, c.zeta);
+  std::printf("[stability] %s pair, zeta %.2f: limit omega dt %.4f (dt/tc %.4f) from the linear map, measured dt/tc "
+              "%.4f\n", c.scheme == Integrator::Gear ? "Gear" : "Verlet", c.zeta, h_limit, limit, measured);
+  EXPECT_NEAR(measured / limit, 1, 0.01);
+  if (c.scheme == Integrator::Gear) EXPECT_LT(h_limit, std::sqrt(2.0));  // damping lowers Gear's limit
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Schemes, TimeStepLimitDamped,
+    ::testing::Values(DampedLimitCase{"Gear_zeta0p1", Integrator::Gear, 0.1},
+                      DampedLimitCase{"Gear_zeta0p5", Integrator::Gear, 0.5},
+                      DampedLimitCase{"Verlet_zeta0p1", Integrator::Verlet, 0.1},
+                      DampedLimitCase{"Verlet_zeta0p5", Integrator::Verlet, 0.5}),
+    [](const ::testing::TestParamInfo<DampedLimitCase>& info) { return std::string(info.param.name); });
+
+// ---------------------------------------------------------------------------------
+// 3. Size ratio r_max / r_min up to 10: neighbour list against brute force.
+// ---------------------------------------------------------------------------------
+// Same reference as tests/test_neighbor_list.cpp: all pairs with
+// |r_j + h (a, b) - r_i| < r_i + r_j + skin over images a, b in -2..2, as sets of gid
+// pairs. With ratio 10 the bins are sized by the largest pair (2 r_max + skin = 1.9 <d>
+// + skin) while most disks are small, so a bin holds many disks and a large disk's
+// neighbours reach two bins away in pair count but not in distance. Criteria: the list
+// equals the reference exactly (no pair missing, none extra, none twice); every
+// particle's bin is the one its reduced position falls in; each bin is at least one
+// cutoff wide along both perpendicular widths (or the direction has a single bin).
+std::set<GidPair> brute_force_pairs(const Snapshot& sn, const Mat2& h, double skin) {
+  std::set<GidPair> out;
+  const int n = int(sn.radius.size());
+  for (int a = 0; a < n; ++a)
+    for (int b = a + 1; b < n; ++b) {
+      const double rc = sn.radius[a] + sn.radius[b] + skin;
+      for (int ix = -2; ix <= 2; ++ix)
+        for (int iy = -2; iy <= 2; ++iy) {
+          const Vec2 l = h * (sn.s[b] + vec(ix, iy) - sn.s[a]);
+          if (dot(l, l) < rc * rc) out.insert({a, b});
+        }
+    }
+  return out;
+}
+
+struct RatioCase {
+  const char* name;
+  Mat2 h;
+  double ratio;
+  int n;
+};
+void PrintTo(const RatioCase& c, std::ostream* os) { *os << c.name; }
+
+int check_bins(const NeighborList& nl, const Particles& p, const Cell& cell) {
+  const Bins& b = nl.bins;
+  const real cutoff = 2 * nl.r_max + nl.skin;
+  const Vec2 w = cell.widths();
+  int bad = 0;
+  if (b.nx > 1 && w.x / b.nx < cutoff) ++bad;
+  if (b.ny > 1 && w.y / b.ny < cutoff) ++bad;
+  auto of = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), b.of);
+  auto off = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), b.offsets);
+  auto mem = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), b.members);
+  auto s = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.s);
+  for (int i = 0; i < p.n; ++i) {
+    const int bx = std::min(int(s(i, 0) * b.nx), b.nx - 1), by = std::min(int(s(i, 1) * b.ny), b.ny - 1);
+    if (of(i) != bx + b.nx * by) ++bad;
+  }
+  std::vector<int> count(p.n, 0);
+  for (int bin = 0; bin < b.nx * b.ny; ++bin)
+    for (int k = off(bin); k < off(bin + 1); ++k) {
+      if (of(mem(k)) != bin) ++bad;
+      ++count[mem(k)];
+    }
+  for (int c : count) bad += c != 1;
+  return bad;
+}
+
+class SizeRatio : public ::testing::TestWithParam<RatioCase> {};
+
+TEST_P(SizeRatio, NeighbourListEqualsBruteForce) {
+  const RatioCase c = GetParam();
+  const double skin = 0.2;
+  // Packing fraction ~0.8 of random (overlapping) disks: dense, every size mixed.
+  std::vector<Disk> d = random_disks(c.n, c.h, c.ratio, 4321 + c.n);
+  const double scale = std::sqrt(0.8 * c.h.det() / total_disk_area(d));
+  for (auto& x : d) x.r *= scale;
+  Particles p = make_particles(c.h, d);
+  Cell cell;
+  cell.h = c.h;
+  NeighborList nl;
+  nl.skin = real(skin);
+  Rng rng(7 + c.n);
+  size_t pairs = 0;
+  for (int round = 0; round < 3; ++round) {
+    build_neighbors(nl, p, cell, round > 0);
+    int dup = 0;
+    const auto got = list_pairs(nl, p, &dup);
+    const auto ref = brute_force_pairs(snapshot(p, c.h), c.h, skin);
+    int missing = 0, extra = 0;
+    for (const auto& pr : ref) missing += !got.count(pr);
+    for (const auto& pr : got) extra += !ref.count(pr);
+    EXPECT_EQ(dup, 0);
+    EXPECT_EQ(missing, 0) << "round " << round;
+    EXPECT_EQ(extra, 0) << "round " << round;
+    EXPECT_EQ(check_bins(nl, p, cell), 0) << "round " << round;
+    pairs = ref.size();
+    // Random moves of up to 2 <d> (many cross the boundary), then a sorted rebuild.
+    auto s = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.s);
+    const Mat2 hi = c.h.inverse();
+    for (int i = 0; i < p.n; ++i) {
+      const Vec2 ds = hi * vec(rng.uniform(-2, 2), rng.uniform(-2, 2));
+      s(i, 0) += ds.x; s(i, 1) += ds.y;
+    }
+    Kokkos::deep_copy(p.s, s);
+  }
+  std::printf("[stability] size ratio %s: %zu pairs, bins %d x %d\n", c.name, pairs, nl.bins.nx, nl.bins.ny);
+  EXPECT_GT(pairs, size_t(c.n));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Ratios, SizeRatio,
+    ::testing::Values(RatioCase{"Square_ratio2", {20, 0, 0, 20}, 2, 400},
+                      RatioCase{"Square_ratio5", {20, 0, 0, 20}, 5, 400},
+                      RatioCase{"Square_ratio10", {20, 0, 0, 20}, 10, 400},
+                      RatioCase{"Sheared_ratio2", {20, 9, 0, 18}, 2, 400},
+                      RatioCase{"Sheared_ratio5", {20, 9, 0, 18}, 5, 400},
+                      RatioCase{"Sheared_ratio10", {20, 9, 0, 18}, 10, 400},
+                      RatioCase{"Deformed_ratio10", {22, -7, 4, 16}, 10, 400},
+                      RatioCase{"Narrow_ratio10", {40, 0, 0, 7}, 10, 300}),
+    [](const ::testing::TestParamInfo<RatioCase>& info) { return std::string(info.param.name); });
+
+// ---------------------------------------------------------------------------------
+// 4. Cohesion F0 from 0 to 100 <d> sigma0, friction mu from 0 to 10.
+// ---------------------------------------------------------------------------------
+// (a) A ring of three bonded disks (radii 0.45, 0.5, 0.55 <d>, closed through the
+// periodic boundary along x), each contact at its force-free cohesive overlap
+// delta_eq = F0 / kn, pulled apart by stretching h11 slowly (damping zeta = 0.5). The
+// disks differ, so the affine stretch loads the contacts unequally and the tension has
+// to equalise through the disks' motion. A ring is three springs in series: they all
+// carry the tension T = -Sigma11 h22 (Love-Weber: Sigma11 = -T sum l / A = -T / h22).
+// The law f_n = kn delta - F0 holds the bond while delta >= 0, so the tension at break
+// is exactly F0 (delta -> 0+). Criteria: the largest tension before the break equals F0
+// within 1 % (the stretch takes 20 time units: dynamic and viscous parts of order
+// 1e-3 F0); exactly one bond breaks; the two others, unloaded, settle back at
+// delta = F0 / kn within 1 %. F0 = 0: no bond, no tension beyond the damper's pull
+// (2 zeta sqrt(kn m_eff) x the opening speed).
+class CohesionRange : public ::testing::TestWithParam<double> {};
+
+TEST_P(CohesionRange, BondedRingBreaksAtF0) {
+  const double f0 = GetParam(), kn = 1000, zeta = 0.5;
+  const double delta0 = f0 > 0 ? f0 / kn : 1e-3;  // F0 = 0: start slightly pressed
+  const double r[3] = {0.45, 0.5, 0.55};
+  std::vector<Disk> d(3);
+  double x = 1;
+  for (int i = 0; i < 3; ++i) {
+    d[i] = {x, 5, r[i]};
+    x += r[i] + r[(i + 1) % 3] - delta0;
+  }
+  const double L = x - 1;  // closes the ring: disk 2 touches disk 0's image
+  Simulation sim = make_sim({real(L), 0, 0, 10}, d, kn, 0.1);
+  sim.model = {false, true, false, true};
+  sim.contact.f0 = real(f0); sim.contact.zeta = real(zeta); sim.contact.mu = 0;
+  sim.scheme = Integrator::Gear;
+  sim.initialize();
+  ASSERT_EQ(sim.last.contacts, 3);
+  if (f0 > 0) ASSERT_EQ(sim.make_contacts_cohesive(), 3);
+  sim.initialize();
+  sim.dt = sim.contact_time() / 50;
+  // Each contact opens at about v = delta0 / 20 per time unit.
+  const double v = delta0 / 20;
+  sim.cell.rate.xx = real(3 * v);
+  sim.cell.apply_rates();
+  double t_max = 0;
+  long k = 0, k_break = -1;
+  const long k_limit = long(40 / sim.dt);
+  for (; k < k_limit; ++k) {
+    sim.step();
+    const double tension = -double(sim.last.stress_contact.xx) * sim.cell.h.yy;
+    if (sim.bonds_broken == 0 && sim.last.contacts == 3) t_max = std::max(t_max, tension);
+    if ((f0 > 0 && sim.bonds_broken > 0) || (f0 == 0 && sim.last.contacts < 3)) { k_break = k; break; }
+  }
+  ASSERT_GE(k_break, 0) << "ring never opened";
+  // Keep stretching a little (the broken contact opens further), then hold and settle.
+  sim.run(long(2 / sim.dt));
+  sim.cell.rate.xx = 0;
+  sim.cell.apply_rates();
+  sim.run(long(5 / sim.dt));
+  const Snapshot sn = snapshot(sim.p, sim.cell.h);
+  std::vector<double> overlaps;
+  for (int a = 0; a < 3; ++a) {
+    const int b = (a + 1) % 3;
+    overlaps.push_back(sn.radius[a] + sn.radius[b] - norm(branch(sim.cell.h, sn.s[a], sn.s[b])));
+  }
+  std::sort(overlaps.begin(), overlaps.end());
+  std::printf("[stability] cohesion F0 = %g: opened after %.2f time units, max tension %.6g (F0 %g), bonds broken %ld, "
+              "remaining overlaps %.6g %.6g (F0/kn %.6g)\n",
+              f0, (k_break + 1) * double(sim.dt), t_max, f0, sim.bonds_broken, overlaps[1], overlaps[2], f0 / kn);
+  if (f0 > 0) {
+    EXPECT_NEAR(t_max / f0, 1, 0.01);
+    EXPECT_EQ(sim.bonds_broken, 1);
+    EXPECT_EQ(sim.last.cohesive, 2);
+    EXPECT_LT(overlaps[0], 0);
+    EXPECT_NEAR(overlaps[1] / (f0 / kn), 1, 0.01);
+    EXPECT_NEAR(overlaps[2] / (f0 / kn), 1, 0.01);
+  } else {
+    const double m_max = disk_mass(0.55), m_eff = m_max / 2;  // the largest m_eff bounds the damper
+    EXPECT_LE(t_max, 2 * zeta * std::sqrt(kn * m_eff) * v * 1.5);
+    EXPECT_EQ(sim.bonds_broken, 0);
+    EXPECT_EQ(sim.last.cohesive, 0);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(F0, CohesionRange, ::testing::Values(0.0, 1.0, 10.0, 100.0),
+                         [](const ::testing::TestParamInfo<double>& info) {
+                           return "F0_" + std::to_string(int(info.param));
+                         });
+
+// (b) Stick-slip threshold. A column of three equal disks along y, closed through the
+// periodic boundary, pressed at overlap delta = 1e-4 (f_el = 0.1), sheared by h12 at a
+// constant rate (rotation off, so the contacts cannot roll). By symmetry the disks stay
+// at rest in reduced space and every contact sees the same tangential displacement
+// u(t) = h12(t) / 3. Coulomb on the elastic part: f_t = -kt u while kt u < mu f_el, then
+// |f_t| = mu f_el (slide). Criteria: before the threshold |f_t| = kt u within 1e-6
+// (the contact normal tilts by u / <d> <= 2e-3, so the increments along t differ from
+// du by a relative 1 - cos < 2e-6); |f_t| never exceeds mu f_el (1e-12); after it
+// |f_t| = mu f_el (1e-12); slip starts where kt u = mu f_el(u) within one step's
+// displacement (f_el falls as the tilting contact opens by u^2 / 2); mu = 0: f_t = 0.
+class FrictionRange : public ::testing::TestWithParam<double> {};
+
+TEST_P(FrictionRange, StickSlipAtMuTimesNormalForce) {
+  const double mu = GetParam(), kn = 1000, kt = 1000, delta = 1e-4, r = 0.5, a = 2 * r - delta;
+  std::vector<Disk> d(3);
+  for (int i = 0; i < 3; ++i) d[i] = {5, (i + 0.5) * a, r};
+  Simulation sim = make_sim({10, 0, 0, real(3 * a)}, d, kn, 0.1);
+  sim.contact.kt = real(kt);
+  sim.model = {true, false, false, false};
+  sim.contact.mu = real(mu); sim.contact.zeta = 0;
+  sim.scheme = Integrator::Verlet;
+  sim.initialize();
+  ASSERT_EQ(sim.last.contacts, 3);
+  sim.dt = sim.contact_time() / 50;
+  // Slip onset: kt u = mu kn delta(u), delta(u) = 2 r - sqrt(a^2 + u^2) (the contact
+  // tilts as the cell shears; up to 0.5 % less overlap at mu = 10). Fixed point.
+  double u_star = mu * kn * delta / kt;
+  for (int it = 0; it < 50; ++it) u_star = mu * kn * (2 * r - std::sqrt(a * a + u_star * u_star)) / kt;
+  const double u_end = std::max(2 * mu * delta * kn / kt, 5 * delta);
+  const long steps = 2000;
+  const double du = u_end / steps;                  // tangential displacement per step
+  sim.cell.rate.xy = real(3 * du / sim.dt);
+  sim.cell.apply_rates();
+  double worst_stick = 0, worst_over = 0, worst_slide = 0, u_onset = -1;
+  for (long k = 1; k <= steps; ++k) {
+    sim.step();
+    const double u = double(sim.cell.h.xy) / 3;
+    const PairState st = pair_state(sim.nl, sim.p, 0, 1);
+    const Snapshot sn = snapshot(sim.p, sim.cell.h);
+    const double fel = kn * (2 * r - norm(branch(sim.cell.h, sn.s[0], sn.s[1])));
+    const double ft = std::abs(st.ft), limit = mu * fel;
+    if (mu == 0) { worst_over = std::max(worst_over, ft); continue; }
+    worst_over = std::max(worst_over, (ft - limit) / limit);
+    if (kt * u < limit * (1 - 1e-9) && u + du < u_star) {
+      worst_stick = std::max(worst_stick, std::abs(ft / (kt * u) - 1));
+    } else if (u > u_star + 2 * du) {
+      worst_slide = std::max(worst_slide, std::abs(ft / limit - 1));
+    }
+    if (u_onset < 0 && ft >= limit * (1 - 1e-12)) u_onset = u;
+  }
+  std::printf("[stability] friction mu = %g: slip onset at u = %.6g (mu f_el / kt = %.6g), stick |ft/(kt u)-1| %.1e, "
+              "slide |ft/(mu f_el)-1| %.1e, max over the limit %.1e\n",
+              mu, u_onset, u_star, worst_stick, worst_slide, worst_over);
+  if (mu == 0) {
+    EXPECT_EQ(worst_over, 0);
+    return;
+  }
+  EXPECT_LT(worst_stick, 1e-6);
+  EXPECT_LT(worst_slide, 1e-12);
+  EXPECT_LT(worst_over, 1e-12);
+  EXPECT_NEAR(u_onset, u_star, 1.01 * du);
+}
+
+INSTANTIATE_TEST_SUITE_P(Mu, FrictionRange, ::testing::Values(0.0, 0.5, 2.0, 10.0),
+                         [](const ::testing::TestParamInfo<double>& info) {
+                           const int tenth = int(std::lround(10 * info.param));
+                           return "mu_" + std::to_string(tenth / 10) + "p" + std::to_string(tenth % 10);
+                         });
+
+// (c) The 64-disk packing at kappa = 1000 with every contact bonded, cohesion F0 and
+// friction mu switched on (rotation, damping zeta = 0.1), re-settled at sigma0 with the
+// app's compression cell. Criteria, over F0 in {0, 1, 10, 100} x mu in {0, 1, 10}:
+// state finite throughout; the app's equilibrium criteria reached (cohesion pulls the
+// contacts to delta ~ F0 / kn and the cell re-adjusts; friction adds no instability at
+// dt = tc / 10 although a sticking contact with rotation is stiffer than the normal
+// spring: omega_t = sqrt(kt (1/m_eff + r_i^2/J_i + r_j^2/J_j)) = sqrt(3) omega_n for
+// equal disks, still below the Gear limit); the largest overlap stays below
+// 2 (F0 + 10 sigma0 <d>) / kn relative to r_min: a bonded contact at rest carries
+// f_el = F0 + its share of the confining stress (a few sigma0 <d>), and a contact
+// that closes as the bonds pull the packing together is held by the bonds around it,
+// at most about F0 more (measured: 0.31 radii at F0 = 100, bound 0.58).
+class CohesionFrictionPacking : public ::testing::TestWithParam<double> {};
+
+TEST_P(CohesionFrictionPacking, SettlesFiniteAcrossMu) {
+  const double f0 = GetParam(), kn = 1000;
+  Simulation base = packing_chain({1e3}, [](double, Simulation&, const SettleResult&) {});
+  const Snapshot sn0 = snapshot(base.p, base.cell.h);
+  const double r_min = *std::min_element(sn0.radius.begin(), sn0.radius.end());
+  for (double mu : {0.0, 1.0, 10.0}) {
+    SCOPED_TRACE("mu = " + std::to_string(mu));
+    Simulation sim = base;  // shallow copy of views: deep-copy the state
+    sim.p = Particles(base.p.n);
+    {
+      // Rebuild from the settled real-space state of the base packing.
+      std::vector<Disk> d(base.p.n);
+      for (int g = 0; g < base.p.n; ++g) {
+        const Vec2 xr = base.cell.h * sn0.s[g];
+        d[g] = {xr.x, xr.y, sn0.radius[g]};
+      }
+      sim.p = make_particles(base.cell.h, d);
+      sim.nl = NeighborList();
+      sim.nl.skin = base.nl.skin;
+    }
+    sim.model = {true, f0 > 0, true, true};
+    sim.contact.mu = real(mu); sim.contact.f0 = real(f0); sim.contact.zeta = 0.1;
+    sim.bonds_broken = 0;
+    sim.initialize();
+    sim.make_contacts_cohesive();
+    sim.initialize();
+    sim.dt = sim.contact_time() / 10;
+    const SettleResult r = settle(sim, 1.0, 60000);
+    std::printf("[stability] packing F0 = %g, mu = %g: %s after %ld steps, |S/s0-1| %.1e, ke/el %.1e, unb %.1e, "
+                "max rel overlap %.4f (bound %.4f), %d cohesive, %ld broken\n",
+                f0, mu, r.converged ? "settled" : "NOT settled", r.steps, r.stress_err, r.ke_ratio, r.unbalanced,
+                r.max_rel_overlap, 2 * (f0 + 10) / kn / r_min, sim.last.cohesive, sim.bonds_broken);
+    EXPECT_TRUE(r.finite);
+    EXPECT_TRUE(r.converged);
+    EXPECT_LT(r.max_rel_overlap, 2 * (f0 + 10) / kn / r_min);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(F0, CohesionFrictionPacking, ::testing::Values(0.0, 1.0, 10.0, 100.0),
+                         [](const ::testing::TestParamInfo<double>& info) {
+                           return "F0_" + std::to_string(int(info.param));
+                         });
+
+// ---------------------------------------------------------------------------------
+// 5. Fast (I = 1e-1) and very slow (I = 1e-6) biaxial loading.
+// ---------------------------------------------------------------------------------
+// The 64-disk packing at kappa = 1000, bonded (F0 = 1), mu = 0.5, zeta = 0.1, settled at
+// sigma0 with the cohesion on (as the app does), then loaded as in the app: h11 shrinks
+// at I h11(0) per time unit, h22 is stress-controlled at sigma0 with the app's loading
+// cell (m_h = 0.002 M, no cell damping). The cell law m_h h22'' = h11 (Sigma22 - sigma0)
+// makes the control error the cell's inertia, and integrated over the run
+//   int h11 (Sigma22 - sigma0) dt = m_h Delta(h22'),
+// so the time-averaged error is m_h Delta(h22') / (h11 T) <= 2 m_h max|h22'| / (h11 T).
+// Criteria:
+//  - both: state finite; largest overlap < 0.1 radii;
+//  - I = 1e-6 (quasi-static, strain 5e-5, T = 50): max |Sigma22 / sigma0 - 1| < 1e-3
+//    over the run (the stress fluctuations of a slowly strained 64-disk packing; the
+//    app's paper sample keeps 0.4 % at I = 1e-4); kinetic / elastic energy < 1e-6
+//    (quasi-static: velocities of order I <d> sqrt(sigma0 / rho) times a fluctuation
+//    factor, KE / E_el ~ (I x 100)^2 kappa ~ 1e-5 at most, measured far below);
+//  - I = 1e-1 (dynamic, strain 5e-2, T = 0.5): the identity holds within 1 % of
+//    int h11 |Sigma22 - sigma0| dt (the scheme integrates the control law consistently
+//    through a violent transient; at I = 1e-6 the error integral is so small, 6e-5, that
+//    the per-step O(dt^2) terms of the Gear update dominate it, so it is not checked
+//    there); the mean error is within the identity's bound 2 m_h max|h22'| / (h11 T)
+//    and below 20 %; the lateral stress never drops to
+//    zero (max |Sigma22 / sigma0 - 1| < 1: the cell keeps confining the sample); the
+//    kinetic energy is no longer negligible (that is the dynamic regime): KE / E_el > 1e-4.
+struct LoadingRun {
+  double mean_err = 0, max_err = 0, max_ke_ratio = 0, max_rel_overlap = 0, bound = 0;
+  // int h11 (S22 - s0) dt, int h11 |S22 - s0| dt, m_h Delta h22', max |h22' / h22|
+  double impulse = 0, abs_impulse = 0, momentum = 0, max_lateral_rate = 0;
+  bool finite = true;
+  long steps = 0;
+};
+
+LoadingRun biaxial_loading(double inertial_number, double strain) {
+  Simulation sim = packing_chain({1e3}, [](double, Simulation&, const SettleResult&) {});
+  sim.model = {true, true, true, true};
+  sim.contact.mu = 0.5; sim.contact.f0 = 1; sim.contact.zeta = 0.1;
+  sim.initialize();
+  sim.make_contacts_cohesive();
+  sim.initialize();
+  settle(sim, 1.0, 60000);
+  const double h11_0 = sim.cell.h.xx;
+  stress_control(sim, 1.0, 0.002, 0.0);
+  sim.cell.mode[0] = Control::Strain;
+  sim.cell.rate.xx = real(-inertial_number * h11_0);
+  sim.initialize();
+  LoadingRun out;
+  double err_sum = 0;
+  long n = 0;
+  const double hd22_0 = sim.cell.hd.yy;
+  while (1 - sim.cell.h.xx / h11_0 < strain) {
+    sim.step();
+    ++n;
+    const double s22 = sim.last.stress().yy;
+    if (!std::isfinite(s22) || !finite_state(sim)) { out.finite = false; break; }
+    err_sum += s22 - 1;
+    out.impulse += double(sim.cell.h.xx) * (s22 - 1) * double(sim.dt);
+    out.abs_impulse += double(sim.cell.h.xx) * std::abs(s22 - 1) * double(sim.dt);
+    out.max_lateral_rate = std::max(out.max_lateral_rate, std::abs(double(sim.cell.hd.yy / sim.cell.h.yy)));
+    out.max_err = std::max(out.max_err, std::abs(s22 - 1));
+    if (n % 50 == 0) {
+      const Energies e = energies(sim.p, sim.nl, sim.cell, sim.contact);
+      out.max_ke_ratio = std::max(out.max_ke_ratio, double(e.kinetic_translation + e.kinetic_rotation) / e.elastic);
+      out.max_rel_overlap = std::max(out.max_rel_overlap, double(max_relative_overlap(sim.p, sim.nl, sim.cell)));
+    }
+  }
+  out.steps = n;
+  out.momentum = double(sim.cell.mass) * (sim.cell.hd.yy - hd22_0);
+  out.mean_err = std::abs(err_sum / n);
+  const double T = n * double(sim.dt);
+  // From the identity: |mean error| <= m_h 2 max|h22'| / (h11 T).
+  out.bound = sim.cell.mass * 2 * out.max_lateral_rate * sim.cell.h.yy / (sim.cell.h.xx * T);
+  return out;
+}
+
+TEST(Loading, VerySlowIsQuasiStatic) {
+  const LoadingRun r = biaxial_loading(1e-6, 5e-5);
+  std::printf("[stability] loading I = 1e-6: %ld steps, mean |S22/s0-1| %.2e, max %.2e, max ke/el %.2e, "
+              "max rel overlap %.4f; int h11 (S22-s0) dt %.4e, m_h dh22' %.4e (int |.| %.3e)\n", r.steps, r.mean_err, r.max_err, r.max_ke_ratio,
+              r.max_rel_overlap, r.impulse, r.momentum, r.abs_impulse);
+  EXPECT_TRUE(r.finite);
+  EXPECT_LT(r.max_err, 1e-3);
+  EXPECT_LT(r.max_ke_ratio, 1e-6);
+  EXPECT_LT(r.max_rel_overlap, 0.1);
+}
+
+TEST(Loading, FastKeepsLateralStress) {
+  const LoadingRun r = biaxial_loading(1e-1, 5e-2);
+  std::printf("[stability] loading I = 1e-1: %ld steps, mean |S22/s0-1| %.2e (bound %.2e), max %.2e, max ke/el %.2e, "
+              "max rel overlap %.4f; int h11 (S22-s0) dt %.4e, m_h dh22' %.4e (int |.| %.3e), max |eps22'| %.3e\n", r.steps, r.mean_err, r.bound,
+              r.max_err, r.max_ke_ratio, r.max_rel_overlap, r.impulse, r.momentum, r.abs_impulse, r.max_lateral_rate);
+  EXPECT_TRUE(r.finite);
+  EXPECT_LE(std::abs(r.impulse - r.momentum), 0.01 * r.abs_impulse);
+  EXPECT_LE(r.mean_err, r.bound);
+  EXPECT_LT(r.mean_err, 0.2);
+  EXPECT_LT(r.max_err, 1.0);
+  EXPECT_GT(r.max_ke_ratio, 1e-4);
+  EXPECT_LT(r.max_rel_overlap, 0.1);
+}
+
+// ---------------------------------------------------------------------------------
+// 6. Long undamped, frictionless run: 1e6 velocity-Verlet steps.
+// ---------------------------------------------------------------------------------
+// A compressed triangular crystal of 4 x 4 equal disks (spacing a = 0.98 <d>: every
+// nearest-neighbour contact at overlap 0.02, next neighbours sqrt(3) a apart, far from
+// touching) with random velocities of rms 0.05 (displacements ~ v / omega ~ 1e-3, far
+// below the overlap): no contact opens or closes in the run, so the force field is
+// smooth (the linear spring's kink at delta = 0 is never crossed) and the system is
+// Hamiltonian, H = KE + sum kn delta^2 / 2. Velocity Verlet is symplectic and
+// time-reversible: by backward error analysis it conserves a shadow Hamiltonian
+// H + O(dt^2) over exponentially long times, so the energy error oscillates without
+// drift; its size per normal mode is at most (omega dt)^2 / 4 of the mode's energy,
+// with omega_max = 2 sqrt(z kn / m) (Gershgorin, z = 6).
+// Criteria over 1e6 steps at dt = tc / 50 (omega_max dt = 0.218: bound 1.2e-2; 2e4
+// contact times), errors relative to the vibrational energy E_vib = E0 - the static
+// (prestress) energy 3 N kn (2r - a)^2 / 2: |E(t) - E0| / E_vib <= (omega_max dt)^2 / 4
+// at every check (every 1000 steps); the secular part, the least-squares slope of E(t)
+// times the run length, below a hundredth of that (the slope's statistical noise from
+// the bounded oscillation is ~ 0.1 x its rms over 1000 samples, far below; an O(dt)
+// integrator or a non-conservative force, e.g. a history term or a force that depends
+// on the pair order, drifts linearly); the 48 contacts never change.
+// (Collisional runs, where contacts open and close, are in tests/test_energy.cpp: there
+// each crossing of the kink adds an O((omega dt)^2) error of random sign, so the error
+// performs a slow random walk: 7e-4 after 3e5 steps of tc / 100 for 16 disks.)
+TEST(LongRun, VerletEnergyBoundedWithoutDriftOverMillionSteps) {
+  const int nx = 4, ny = 4;
+  const double r = 0.5, a = 0.98, ay = a * std::sqrt(3.0) / 2;
+  const Mat2 h{real(nx * a), 0, 0, real(ny * ay)};
+  Rng rng(8675309);
+  std::vector<Disk> d;
+  double px = 0, py = 0;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      Disk x{(i + 0.25 + 0.5 * (j % 2)) * a, (j + 0.5) * ay, r, rng.uniform(-1, 1), rng.uniform(-1, 1)};
+      px += x.vx; py += x.vy;
+      d.push_back(x);
+    }
+  double v2 = 0;
+  for (auto& x : d) { x.vx -= px / d.size(); x.vy -= py / d.size(); v2 += x.vx * x.vx + x.vy * x.vy; }
+  for (auto& x : d) { x.vx *= 0.05 / std::sqrt(v2 / d.size()); x.vy *= 0.05 / std::sqrt(v2 / d.size()); }
+  Simulation sim = make_sim(h, d, 1000, 0.3);
+  sim.model = {false, false, false, false};
+  sim.contact.zeta = 0; sim.contact.mu = 0;
+  sim.scheme = Integrator::Verlet;
+  sim.initialize();
+  ASSERT_EQ(sim.last.contacts, 3 * nx * ny);
+  sim.dt = sim.contact_time() / 50;
+  // Errors relative to the vibrational energy: E0 minus the crystal's static elastic
+  // energy 3 N kn (1 - a)^2 / 2 (the prestress, which the vibration does not involve).
+  const double e_static = 3 * nx * ny * 0.5 * double(sim.contact.kn) * (2 * r - a) * (2 * r - a);
+  const double e_tot0 = energies(sim.p, sim.nl, sim.cell, sim.contact).total(), e0 = e_tot0 - e_static;
+  ASSERT_GT(e0, 0.01);
+  const long steps = 1000000, every = 1000;
+  std::vector<double> e_rel;
+  e_rel.reserve(steps / every);
+  int contacts_min = 1 << 30, contacts_max = 0;
+  for (long k = 1; k <= steps; ++k) {
+    sim.step();
+    contacts_min = std::min(contacts_min, sim.last.contacts);
+    contacts_max = std::max(contacts_max, sim.last.contacts);
+    if (k % every == 0) e_rel.push_back((energies(sim.p, sim.nl, sim.cell, sim.contact).total() - e_tot0) / e0);
+  }
+  const double m = disk_mass(r);
+  const double w_dt = 2 * std::sqrt(6 * double(sim.contact.kn) / m) * sim.dt;
+  const double bound = w_dt * w_dt / 4;
+  double max_dev = 0;
+  for (double x : e_rel) max_dev = std::max(max_dev, std::abs(x));
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  const double nn = double(e_rel.size());
+  for (size_t i = 0; i < e_rel.size(); ++i) {
+    const double t = double(i) / nn;
+    sx += t; sy += e_rel[i]; sxx += t * t; sxy += t * e_rel[i];
+  }
+  const double drift = (nn * sxy - sx * sy) / (nn * sxx - sx * sx);
+  std::printf("[stability] long run: %ld Verlet steps (dt = tc/50, %.0f contact times), contacts %d..%d, "
+              "max |dE|/E_vib %.3e, secular drift %.3e, bound %.3e (omega_max dt %.3f; E_vib %.4f of E0 %.4f)\n",
+              steps, steps / 50.0, contacts_min, contacts_max, max_dev, drift, bound, w_dt, e0, e_tot0);
+  EXPECT_EQ(contacts_min, 3 * nx * ny);
+  EXPECT_EQ(contacts_max, 3 * nx * ny);
+  EXPECT_LE(max_dev, bound);
+  EXPECT_LE(std::abs(drift), bound / 100);
+}
+
+}  // namespace
