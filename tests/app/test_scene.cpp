@@ -140,19 +140,31 @@ TEST(App, UnwritableOutputFails) {
   EXPECT_TRUE(fs::is_regular_file(blocker));
 }
 
-TEST(App, UnstableTimeStepStopsWithSnapshot) {
-  // dt at the contact period itself: far beyond the stability limit of either scheme.
+// dt at the contact period itself: far beyond the stability limit of either scheme
+// (binary contact: Verlet 2/pi = 0.64 tc, Gear sqrt(2)/pi = 0.45 tc; lower with damping
+// and in dense packings, see docs/stability.md). The app must stop with a message that
+// names the cause and the step, after writing state/blowup, and write no summary.
+namespace {
+void expect_blowup_stop(const std::string& integrator) {
   TempDir d;
-  const auto f = d.write("unstable.toml", "[sample]\nn = 400\n[numerics]\ndt_fraction = 1.0\n");
+  const auto f = d.write("unstable.toml", "[sample]\nn = 400\n[numerics]\nintegrator = \"" + integrator +
+                                              "\"\ndt_fraction = 1.0\n");
   const auto out = d.path / "out";
   int rc = 0;
   const std::string text = app_output(f + " -o " + out.string() + " --no-figures", &rc);
   EXPECT_NE(rc, 0);
   EXPECT_NE(text.find("numerical instability"), std::string::npos) << text;
   EXPECT_NE(text.find("at step"), std::string::npos) << text;
+  // The cause: a non-finite stress or cell, an overlap beyond a radius, or the
+  // kernels' own refusal (non-finite positions or cell).
+  EXPECT_TRUE(text.find("overlap of") != std::string::npos || text.find("non-finite") != std::string::npos) << text;
   EXPECT_TRUE(fs::exists(out / "state" / "blowup" / "particles.csv"));
   EXPECT_FALSE(fs::exists(out / "summary.json"));
 }
+}  // namespace
+
+TEST(App, UnstableTimeStepStopsWithSnapshot) { expect_blowup_stop("gear"); }
+TEST(App, UnstableTimeStepStopsWithSnapshotVerlet) { expect_blowup_stop("verlet"); }
 
 TEST(App, HelpListsOptions) {
   int rc = -1;
