@@ -16,6 +16,7 @@ option(DEM_BUILD_TESTS "Build the tests" ON)
 option(DEM_BUILD_PERF "Build the benchmarks" ON)
 option(DEM_BUILD_APP "Build the biaxial app" ON)
 set(DEM_SERIAL_BUILD_DIR "" CACHE PATH "A Serial build of this project, compared against in the tests")
+set(DEM_FLOAT_BUILD_DIR "" CACHE PATH "A single-precision (DEM_REAL=float) build, whose dem-trajectory the tests compare against")
 
 if(DEM_KOKKOS_SOURCE)
   set(Kokkos_ENABLE_SERIAL ON CACHE BOOL "")

@@ -94,6 +94,35 @@ if(DEM_SERIAL_BUILD_DIR)
     ENVIRONMENT "OMP_WAIT_POLICY=passive" TIMEOUT 120)
 endif()
 
+# Single precision against double on the same scenario (a float build's dem-trajectory,
+# e.g. scripts/build float, given as -DDEM_FLOAT_BUILD_DIR). Float resolves a reduced
+# position to eps_f = 6e-8, a real one in the 20 x 20 cell to |h| eps_f = 1.2e-6, so every
+# force evaluation carries a fresh relative error of about |h| eps_f / delta_max = 1e-4
+# (overlaps up to delta_max = 0.012); over N steps these add up as a random walk,
+# sqrt(N) x 1e-4 on forces and velocities, and about 10 times more in the columns whose
+# scale is small next to the normal forces that set the rounding (torques, spins of
+# springs built up over a few steps). Tolerance: 5 x that, 50 sqrt(N) |h| eps_f /
+# delta_max = 0.07 at N = 200 (measured 8.0e-3, worst column: torque; 1.7e-3 after one
+# step). The run is kept short: from about 300 steps on the dense frictional packing
+# amplifies any difference chaotically (double vs double with a different summation
+# order: 5e-13 at 200 steps, 4e-11 at 1000), and float vs double reaches O(1) by 1000
+# steps. A real single-precision defect (a pair missed by a rounded cutoff, a history
+# term lost, a double-only constant) changes a force at O(1).
+set(DEM_FLOAT_TRAJECTORY_STEPS 200)
+set(DEM_FLOAT_TRAJECTORY_TOL 7e-2)
+if(DEM_FLOAT_BUILD_DIR)
+  add_test(NAME trajectory_float_vs_double
+    COMMAND ${CMAKE_COMMAND}
+      -DEXE_A=$<TARGET_FILE:dem_trajectory> -DENV_A=OMP_NUM_THREADS=1
+      -DEXE_B=${DEM_FLOAT_BUILD_DIR}/tests/dem-trajectory -DENV_B=OMP_NUM_THREADS=1
+      -DCOMPARE=$<TARGET_FILE:dem_trajectory_compare> -DTOL=${DEM_FLOAT_TRAJECTORY_TOL}
+      -DSTEPS=${DEM_FLOAT_TRAJECTORY_STEPS}
+      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/trajectory_float_vs_double
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_trajectories.cmake)
+  set_tests_properties(trajectory_float_vs_double PROPERTIES
+    ENVIRONMENT "OMP_WAIT_POLICY=passive" TIMEOUT 120)
+endif()
+
 # Test directories of other parts of the project (present in some checkouts).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/analysis/CMakeLists.txt AND TARGET dem_analysis)
   add_subdirectory(analysis)
