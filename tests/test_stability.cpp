@@ -1,7 +1,3 @@
-
-
-
-
 // Numerical stability at the extremes of the parameter space. Every test checks a
 // number against physics (an analytic result, a conservation law, a brute-force
 // reference or a bound derived from the integrator's theory); the criterion is stated
@@ -105,14 +101,17 @@ void set_stiffness(Simulation& sim, double kappa, double dt_fraction, double cel
 }
 
 // 8 x 8 = 64 disks, r_max / r_min = 5/3, on a jittered grid at packing fraction 0.80,
-// frictionless with damping zeta = 0.5 (rattlers lose their energy in few collisions), compressed isotropically to sigma0 = 1 at
-// kappa = 100 (cheap: few steps per time unit), then re-settled at each stiffness of
-// `kappas` in turn (each from the previous equilibrium: the overlaps shrink by the
-// stiffness ratio while the contact network barely changes, so every stage settles in
-// a number of contact times that does not depend on kappa). on_level is called at
-// each equilibrium.
+// frictionless with damping zeta = 0.1 (the app's default), Gear at dt = tc / 10,
+// compressed isotropically to sigma0 = 1 at kappa = 100 (cheap: few steps per time
+// unit), then re-settled at each stiffness of `kappas` in turn, each from the previous
+// equilibrium at rest (the overlaps shrink by the stiffness ratio while the contact
+// network hardly changes, so a stage takes 1e4 to 5e4 steps instead of the
+// sqrt(kappa)-growing count of a compression from scratch). on_level is called at each
+// equilibrium. (With zeta = 0.5 at this dt, Gear is beyond its damped stability limit
+// for the packing's highest modes and the packing never settles: see test 2.)
 template <class F>
-Simulation packing_chain(const std::vector<double>& kappas, F&& on_level, double zeta = 0.1, double dtf = 0.1, int nx = 8) {
+Simulation packing_chain(const std::vector<double>& kappas, F&& on_level, double zeta = 0.1, double dtf = 0.1,
+                         int nx = 8) {
   std::vector<Disk> d = grid_disks(nx, nx, {1, 0, 0, 1}, 5.0 / 3.0, 0.1, 0.0, 31337);
   const double L = std::sqrt(total_disk_area(d) / 0.80);
   for (auto& x : d) { x.x *= L; x.y *= L; }
@@ -156,8 +155,10 @@ Simulation packing_chain(const std::vector<double>& kappas, F&& on_level, double
 //  - the mean overlap equals <f> / kn with <f> from the stress identity above within 2 %;
 //  - energy bounded: the elastic energy sum kn delta^2 / 2 lies between N_c <f>^2 / (2 kn)
 //    (Cauchy-Schwarz) and 3 times that (force distributions have <f^2> / <f>^2 < 3), and
-//    the kinetic energy never exceeded the elastic energy stored at the start of the
-//    stage plus the work sigma0 |dA| the cell can do (bounded by 10 x the stored energy).
+//    the kinetic energy never exceeds the elastic energy E_s stored at the start of the
+//    stage (same overlaps, kn ten times larger): by the energy balance of the damped
+//    system with the cell, KE + E_el + cell KE + sigma0 A <= E_s + sigma0 A0, and the
+//    over-stressed cell first expands (A > A0), so KE <= E_s (measured: 0.05 E_s).
 struct OverlapStats {
   double max_rel = 0, mean = 0, mean_force_from_stress = 0, elastic = 0, f2_over_f_sq = 0;
   int contacts = 0;
@@ -226,7 +227,7 @@ TEST_P(StiffnessNumber, OverlapScalesAsOneOverKappaAtImposedStress) {
     EXPECT_NEAR(o.mean * kappa / o.mean_force_from_stress, 1.0, 0.02);
     EXPECT_GE(o.f2_over_f_sq, 1.0);
     EXPECT_LE(o.f2_over_f_sq, 3.0);
-    if (e_start > 0) EXPECT_LE(r.max_ke, 10 * e_start);
+    if (e_start > 0) EXPECT_LE(r.max_ke, e_start);
     // Stored elastic energy at the start of the next stage (same overlaps, kn x 10).
     e_start = 10 * o.elastic;
   });
@@ -445,9 +446,11 @@ INSTANTIATE_TEST_SUITE_P(
 // ---------------------------------------------------------------------------------
 // Same reference as tests/test_neighbor_list.cpp: all pairs with
 // |r_j + h (a, b) - r_i| < r_i + r_j + skin over images a, b in -2..2, as sets of gid
-// pairs. With ratio 10 the bins are sized by the largest pair (2 r_max + skin = 1.9 <d>
-// + skin) while most disks are small, so a bin holds many disks and a large disk's
-// neighbours reach two bins away in pair count but not in distance. Criteria: the list
+// pairs. Random (overlapping) disks at packing fraction 0.8, in square, sheared,
+// generally deformed and narrow (3 bins across) cells. With ratio 10 the bins are sized
+// by the largest pair (2 r_max + skin) while most disks are small: a bin holds many
+// disks, most candidates are rejected by distance, and a small disk's neighbours are
+// found only through the large-disk cutoff of the bins. Criteria: the list
 // equals the reference exactly (no pair missing, none extra, none twice); every
 // particle's bin is the one its reduced position falls in; each bin is at least one
 // cutoff wide along both perpendicular widths (or the direction has a single bin).
@@ -729,10 +732,10 @@ TEST_P(CohesionFrictionPacking, SettlesFiniteAcrossMu) {
   const double r_min = *std::min_element(sn0.radius.begin(), sn0.radius.end());
   for (double mu : {0.0, 1.0, 10.0}) {
     SCOPED_TRACE("mu = " + std::to_string(mu));
-    Simulation sim = base;  // shallow copy of views: deep-copy the state
-    sim.p = Particles(base.p.n);
+    // A fresh copy of the settled packing (Simulation's views would be shared): same
+    // cell and parameters, particles rebuilt from the real-space state, at rest.
+    Simulation sim = base;
     {
-      // Rebuild from the settled real-space state of the base packing.
       std::vector<Disk> d(base.p.n);
       for (int g = 0; g < base.p.n; ++g) {
         const Vec2 xr = base.cell.h * sn0.s[g];
