@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# Speed against accuracy study: builds the double (openmp) and single precision (float)
+# apps if they are missing, then runs perf/accuracy/study.py, which prepares one
+# isotropic sample, runs the grid of numerical choices (resuming: complete runs are
+# kept), and writes docs/accuracy.md and docs/accuracy/*.png. Arguments go to study.py
+# (--help lists them; --report-only redoes the tables and figures from existing runs).
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+for preset in openmp float; do
+  [ -x "build/$preset/app/dem-biaxial" ] || bash scripts/build "$preset"
+done
+exec /usr/bin/python3 perf/accuracy/study.py "$@"
