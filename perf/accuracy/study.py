@@ -50,8 +50,9 @@ E_PRE = 0.01             # the pre-peak / peak window: [0, 1 %]
 GRID = np.linspace(0.0, E_MAX, 401)
 
 # --- the grid ---------------------------------------------------------------------------
-# Each factor: the runs (parameter overrides of DEFAULT) and its reference run. Tier 1 is
-# the study as committed; tier 2 adds the expensive points (--tier 2).
+# Each factor: the runs (parameter overrides of DEFAULT) and its reference run. Tier 2 (the
+# default, the grid of docs/accuracy.md) adds the expensive points to tier 1.
+
 
 
 def P(**kw):
@@ -72,9 +73,10 @@ FACTORS = [
     dict(key="precision", title="Precision (float build against double)", label="real, dt_fraction, I",
          vary=("real", "dt", "I"), ref=None,  # each float run against the double run at the same settings
          runs=[P(real="float"), P(real="float", dt=0.02), P(real="float", I=1e-4)], tier=1),
-    dict(key="noise", title="Noise floor: dt_fraction changed by 1 %", label="dt_fraction",
-         vary="dt", ref=None,
-         runs=[P(dt=0.101)], tier=1),
+    dict(key="noise", title="Noise floor: dt_fraction changed by 1 to 3 %", label="dt_fraction",
+         vary="dt", ref=P(), runs=[P(dt=x) for x in (0.097, 0.099, 0.101, 0.103)], tier=1),
+    dict(key="noise_Iref", title="Noise floor at I = 1e-4 (tier 2)", label="dt_fraction, I",
+         vary=("dt", "I"), ref=REF_QS, runs=[P(dt=0.101, I=1e-4)], tier=2),
     dict(key="skin", title="Neighbour skin and sort period", label="skin, sort_every", vary=("skin", "sort"),
          ref=P(), runs=[P(skin=x) for x in (0.05, 0.1, 0.2, 0.4)] + [P(sort=0), P(sort=200)], tier=1),
     dict(key="I", title="Inertial number", label="I", vary="I", ref=REF_QS,
@@ -86,13 +88,19 @@ FACTORS = [
     dict(key="I_low", title="Inertial number against I = 1e-5 (tier 2)", label="I", vary="I", ref=REF_QS2,
          runs=[P(I=x) for x in (1e-3, 3e-4, 1e-4, 1e-5)], tier=2),
     dict(key="dt_at_Iref", title="Time step at I = 1e-4 (tier 2)", label="dt_fraction", vary="dt",
-         ref=P(I=1e-4, dt=0.02), runs=[P(I=1e-4, dt=x) for x in (0.02, 0.1, 0.2)], tier=2),
+         ref=P(I=1e-4, dt=0.02), runs=[P(I=1e-4, dt=x) for x in (0.02, 0.1, 0.2)] + [P(I=1e-4, dt=0.2, integrator="verlet")],
+         tier=2),
 ]
 # For the precision and noise tables: the run each one is compared with.
 PAIR_REF = {
     "precision": lambda p: dict(p, real="double"),
-    "noise": lambda p: dict(p, dt=round(p["dt"] / 1.01, 6)),
 }
+# Cost per particle-step: short runs (I = 1e-3 to 2 %) of these variants, one at a time after the
+# grid, repeated TIMING_REPS times in turn so that the machine's load hits all alike.
+TIMING = [P(), P(integrator="verlet"), P(real="float"), P(skin=0.05), P(skin=0.2), P(skin=0.4), P(sort=0),
+          P(sort=200)]
+TIMING_REPS = 3
+TIMING_STRAIN = 0.02
 SIZES = [(400, (1, 2, 3, 4)), (900, (1, 2, 3, 4)), (2500, (1, 2, 3)), (6400, (1, 2))]
 SIZES_TIER2 = [(6400, (3,)), (22500, (1,))]
 
@@ -189,6 +197,13 @@ def execute(run, args, log):
         return "kept"
     if same and (d / "failed.json").exists() and not args.retry_failed:
         return "kept (failed)"
+    lock = d / "running.pid"
+    try:  # another study process runs it now
+        os.kill(int(lock.read_text()), 0)
+        return "running elsewhere"
+    except (OSError, ValueError):
+        pass
+    lock.write_text(str(os.getpid()))
     for f in ("summary.json", "failed.json", "meta.json"):
         (d / f).unlink(missing_ok=True)
     scene_file.write_text(text)
@@ -199,6 +214,7 @@ def execute(run, args, log):
     t0 = time.time()
     with open(d / "run.log", "w") as lf:
         rc = subprocess.call(cmd, stdout=lf, stderr=subprocess.STDOUT, cwd=ROOT)
+    lock.unlink(missing_ok=True)
     meta.update(rc=rc, wall=time.time() - t0, end=datetime.datetime.utcnow().isoformat() + "Z",
                 load_end=loadavg())
     (d / "meta.json").write_text(json.dumps(meta, indent=1))
@@ -214,7 +230,7 @@ def execute(run, args, log):
 
 def schedule(lanes, args, iso_ready, log):
     """At most args.jobs runs at a time. Worker k takes the next ready run of lane k % len(lanes)
-    (lane 0: sample sizes, small first; lane 1: loading runs, cheap first), else of any lane;
+    (lane 0: sample sizes, large first; lane 1: loading runs, cheap first), else of any lane;
     loading runs wait for the iso state."""
     lanes = [list(x) for x in lanes]
     cv = threading.Condition()
@@ -293,6 +309,9 @@ def errors(r, ref):
 
 
 # --- report -----------------------------------------------------------------------------
+SAME_I = ("dt_gear", "dt_verlet", "precision", "noise", "skin", "dt_at_Iref", "noise_Iref")
+
+
 def unstable_run(er):
     """A run the app's blow-up check (overlap > a radius) did not stop but whose integration is
     unstable: mean kinetic energy ten times the reference's at the same I, or a curve that is not
@@ -323,7 +342,7 @@ def main():
     ap.add_argument("--jobs", type=int, default=2, help="runs at a time (default 2)")
     ap.add_argument("--threads", type=int, default=1, help="threads per run (default 1)")
     ap.add_argument("--nice", type=int, default=10, help="nice level of the runs (default 10)")
-    ap.add_argument("--tier", type=int, default=1, help="1: the committed grid; 2: add the expensive points")
+    ap.add_argument("--tier", type=int, default=2, help="2 (default): the grid of docs/accuracy.md; 1: without its expensive points")
     ap.add_argument("--report-only", action="store_true", help="no runs; tables and figures from what exists")
     ap.add_argument("--retry-failed", action="store_true", help="rerun runs recorded as failed")
     ap.add_argument("--only", default="", help="comma-separated factor keys (and 'size') to run; default all")
@@ -386,14 +405,78 @@ def main():
             size_runs[(n, s)] = r
 
     if not args.report_only:
-        # Lane 0: the preparation, then the sample sizes, small first; lane 1: the loading runs,
+        # Lane 0: the preparation, then the sample sizes, large first; lane 1: the loading runs,
         # cheap first (cost ~ 1 / (dt I)).
-        sizes_lane = [prep] + sorted((r for r in runs[1:] if r.kind == "size"), key=lambda r: (r.n, r.seed))
+        sizes_lane = [prep] + sorted((r for r in runs[1:] if r.kind == "size"), key=lambda r: (-r.n, r.seed))
         load_lane = sorted((r for r in runs if r.kind == "load"), key=lambda r: 1 / (r.params["dt"] * r.params["I"]))
         log(f"{len(runs)} runs in {work}")
         schedule([sizes_lane, load_lane], args, lambda: (prep.dir / "summary.json").exists(), log)
 
+        timing = timing_runs(iso_dir, work)
+        tj = argparse.Namespace(**vars(args))
+        tj.jobs = 1
+        log(f"timing: {len(timing)} runs, one at a time")
+        schedule([timing], tj, lambda: (prep.dir / "summary.json").exists(), log)
+
     make_report(args, factors, load_runs, size_runs, sizes, prep, iso_dir, work)
+
+
+def timing_runs(iso_dir, work):
+    out = []
+    for k in range(TIMING_REPS):
+        for p in TIMING:
+            r = load_run(p, iso_dir)
+            r.scene["biaxial"]["final_strain"] = TIMING_STRAIN
+            r.scene["biaxial"]["output_strain"] = 5e-4
+            r.name = f"{r.name}-rep{k}"
+            r.dir = work / "timing" / r.name
+            r.params = p
+            out.append(r)
+    return out
+
+
+def timing_table(w, work):
+    """Median particle-steps per second of each timing variant, relative to the defaults."""
+    runs = timing_runs(Path("/nonexistent"), work)
+    rates = {}
+    for r in runs:
+        f = r.dir / "summary.json"
+        if f.exists():
+            s = json.loads(f.read_text())
+            meta = json.loads((r.dir / "meta.json").read_text())
+            first = None
+            with open(r.dir / "out" / "timeseries.csv") as fh:
+                for line in fh:
+                    if line.startswith("biaxial,"):
+                        first = int(line.split(",")[1]) - 1
+                        break
+            steps = s["steps"] - first
+            rates.setdefault(load_name(r.params), []).append((steps * s["particles"] / s["wall_seconds"],
+                                                              meta.get("load_start", float("nan"))))
+    if not rates:
+        return {}
+    base = np.median([x for x, _ in rates.get(load_name(P()), [(float("nan"), 0)])])
+    w("## Cost per particle-step (timing runs)\n")
+    w(f"Each variant loaded from the same iso state at I = 1e-3 to {100 * TIMING_STRAIN:g} % "
+      f"({TIMING_REPS} repetitions taken in turn, one run at a time, 1 thread, nice 10; wall time of the whole "
+      "run, state reading included). Particle-steps are equal for all variants at the same dt, so the wall "
+      "time per particle-step is the whole difference in cost. The machine was shared: compare the spread "
+      "between repetitions before reading a difference.\n")
+    w("| variant | runs | median particle-steps/s | min | max | relative to default | load average at start |")
+    w("| --- | --- | --- | --- | --- | --- | --- |")
+    rel = {}
+    for p in TIMING:
+        v = rates.get(load_name(p))
+        if not v:
+            continue
+        xs = [x for x, _ in v]
+        m = float(np.median(xs))
+        rel[load_name(p)] = m / base
+        lab = ", ".join(f"{k} = {p[k]}" for k in p if p[k] != DEFAULT[k]) or "default (gear, double, skin 0.1, sort 20)"
+        w(f"| {lab} | {len(xs)} | {m:.3g} | {min(xs):.3g} | {max(xs):.3g} | {m / base:.2f} | "
+          f"{', '.join(f'{l:.1f}' for _, l in v)} |")
+    w("")
+    return rel
 
 
 def make_report(args, factors, load_runs, size_runs, sizes, prep, iso_dir, work):
@@ -472,8 +555,7 @@ def make_report(args, factors, load_runs, size_runs, sizes, prep, iso_dir, work)
         if refp is not None:
             w(f"Reference: {load_name(refp)}.\n")
         else:
-            w("Each run against the run that differs from it only in the factor ("
-              + ("double precision" if f["key"] == "precision" else "dt_fraction / 1.01") + ").\n")
+            w("Each run against the double precision run at the same settings.\n")
         w(f"| {f['label']} | loading steps | particle-steps | wall s | RMS dq 0-1 % | RMS dq 0-4 % | max dq | "
           "d peak q | d peak eps11 (%) | d e(4 %) | d z(4 %) | KE / ref KE | peak q | peak eps11 (%) | e(4 %) | z(4 %) |")
         w("|" + " --- |" * 16)
@@ -494,7 +576,7 @@ def make_report(args, factors, load_runs, size_runs, sizes, prep, iso_dir, work)
                 er = None
             else:
                 er = errors(r, ref)
-            unstable = er is not None and not is_ref and unstable_run(er)
+            unstable = er is not None and not is_ref and f["key"] in SAME_I and unstable_run(er)
             cols = [lab + (" (ref)" if is_ref else "") + (" **unstable**" if unstable else ""), str(r["load_steps"]),
                     f"{r['ps_load']:.3g}", f"{r['wall']:.0f}"]
             if er is None or is_ref:
@@ -516,17 +598,19 @@ def make_report(args, factors, load_runs, size_runs, sizes, prep, iso_dir, work)
     w("## Sample size (REV) and seeds\n")
     w("Each seed is its own sample (radii, shaking velocities), prepared and loaded at the quick "
       "scene's settings. Mean and standard deviation (sample std, ddof = 1) between seeds; the curve "
-      "spread is the RMS over eps11 of the between-seed std of q/sigma0. Cost per run includes the "
-      "preparation.\n")
+      "spread is the RMS over eps11 of the between-seed std of q/sigma0; the seed-pair RMS dq is the RMS "
+      "difference of two seeds' curves averaged over all pairs, the same measure as the errors of the other "
+      "tables (about sqrt 2 times the std). Cost per run includes the preparation.\n")
     w("| n | seeds | particle-steps per run | of which loading | wall s per run | iso e | iso z | peak q | "
-      "peak eps11 (%) | e(4 %) | z(4 %) | residual q | curve std 0-1 % | curve std 0-4 % |")
-    w("|" + " --- |" * 14)
+      "peak eps11 (%) | e(4 %) | z(4 %) | residual q | curve std 0-1 % | curve std 0-4 % | seed-pair RMS dq 0-1 % | "
+      "seed-pair RMS dq 0-4 % |")
+    w("|" + " --- |" * 16)
     size_stats = {}
     for n, seeds in sizes:
         rs = [read_result(size_runs[(n, s)]) for s in seeds]
         rs = [x for x in rs if x and not x["failed"]]
         if not rs:
-            w(f"| {n} | not run |" + " |" * 12)
+            w(f"| {n} | not run |" + " |" * 14)
             continue
 
         def ms(key, scale=1.0, nd=3):
@@ -537,6 +621,9 @@ def make_report(args, factors, load_runs, size_runs, sizes, prep, iso_dir, work)
         cs = qs.std(axis=0, ddof=1) if len(rs) > 1 else np.full(GRID.shape, np.nan)
         pre = GRID <= E_PRE + 1e-12
         c_pre, c_all = float(np.sqrt(np.mean(cs[pre] ** 2))), float(np.sqrt(np.mean(cs ** 2)))
+        pairs = [(a, b) for a in range(len(rs)) for b in range(a + 1, len(rs))]
+        p_pre = float(np.mean([np.sqrt(np.mean((qs[a][pre] - qs[b][pre]) ** 2)) for a, b in pairs])) if pairs else float("nan")
+        p_all = float(np.mean([np.sqrt(np.mean((qs[a] - qs[b]) ** 2)) for a, b in pairs])) if pairs else float("nan")
         cells = [str(n), str(len(rs)), f"{np.mean([x['ps_total'] for x in rs]):.3g}",
                  f"{np.mean([x['ps_load'] for x in rs]):.3g}", f"{np.mean([x['wall'] for x in rs]):.0f}"]
         stats = {}
@@ -545,46 +632,63 @@ def make_report(args, factors, load_runs, size_runs, sizes, prep, iso_dir, work)
             txt, sd = ms(key, scale, nd)
             cells.append(txt)
             stats[key] = (float(np.mean([x[key] for x in rs]) * scale), sd)
-        cells += [g3(c_pre), g3(c_all)]
+        cells += [g3(c_pre), g3(c_all), g3(p_pre), g3(p_all)]
         w("| " + " | ".join(cells) + " |")
-        size_stats[n] = dict(stats=stats, c_pre=c_pre, c_all=c_all, ps=float(np.mean([x["ps_total"] for x in rs])),
+        size_stats[n] = dict(stats=stats, c_pre=c_pre, c_all=c_all, p_pre=p_pre, p_all=p_all, ps=float(np.mean([x["ps_total"] for x in rs])),
                              ps_load=float(np.mean([x["ps_load"] for x in rs])), k=len(rs),
                              curves=qs)
     w("")
 
     # --- figures --------------------------------------------------------------------------
-    fig, axs = plt.subplots(1, 2, figsize=(13, 5.2))
+    fig, axs = plt.subplots(1, 2, figsize=(14, 6.5))
     styles = dict(dt_gear=("o-", "C0"), dt_verlet=("s-", "C1"), precision=("^", "C2"), noise=("x", "k"),
-                  skin=("d", "C4"), I=("v-", "C3"), zeta=("P", "C5"), I_low=("v--", "C6"), dt_at_Iref=("o--", "C7"))
-    names = dict(dt_gear="dt, Gear", dt_verlet="dt, Verlet", precision="float vs double", noise="noise (dt x 1.01)",
-                 skin="skin / sort_every", I="inertial number I", zeta="zeta (vs I = 1e-4)",
-                 I_low="I (vs I = 1e-5)", dt_at_Iref="dt at I = 1e-4")
+                  skin=("d", "C4"), I=("v-", "C3"), zeta=("P", "C5"), I_low=("v--", "C6"), dt_at_Iref=("o--", "C7"),
+                  zeta_low=("P", "C9"), noise_Iref=("x", "C7"))
+    names = dict(dt_gear="dt, Gear", dt_verlet="dt, Verlet", precision="float vs double", noise="noise floor (dt x 0.97..1.03)",
+                 skin="skin / sort_every", I="inertial number I (vs 1e-4)", zeta="zeta at I = 1e-3 (vs I = 1e-4)",
+                 I_low="I (vs I = 1e-5)", dt_at_Iref="dt at I = 1e-4", zeta_low="zeta at I = 1e-4",
+                 noise_Iref="noise floor at I = 1e-4")
+    labelled = ("dt_gear", "dt_verlet", "I", "I_low", "dt_at_Iref")
+    YMIN = 3e-3
+    floor_pts = series.get("noise", [])
     for ax, key, what in ((axs[0], "rms_pre", "RMS of q/sigma0 difference, eps11 in [0, 1 %]"),
                           (axs[1], "rms_all", "RMS of q/sigma0 difference, eps11 in [0, 4 %]")):
         for fk, pts in series.items():
-            pts = [x for x in pts if x[1][key] > 0]
+            pts = sorted(pts, key=lambda x: x[0])
             if not pts:
                 continue
             mk, col = styles.get(fk, ("o", None))
-            pts.sort(key=lambda x: x[0])
-            ax.plot([x[0] for x in pts], [x[1][key] for x in pts], mk, color=col, label=names.get(fk, fk), ms=7)
-            for c, er, lab, p in pts:
-                ax.annotate(lab.split(",")[0] if fk not in ("zeta", "precision", "skin") else lab, (c, er[key]),
-                            fontsize=6.5, xytext=(3, 3), textcoords="offset points", color=col)
+            ys = [max(x[1][key], YMIN * 1.05) for x in pts]
+            ax.plot([x[0] for x in pts], ys, mk, color=col, label=names.get(fk, fk), ms=7)
+            for (c, er, lab, p), y in zip(pts, ys):
+                if fk in SAME_I and unstable_run(er):
+                    ax.plot([c], [y], "o", ms=13, mfc="none", mec="r")
+                if fk in labelled:
+                    ax.annotate(lab.split(",")[0], (c, y), fontsize=7, xytext=(3, 3), textcoords="offset points",
+                                color=col)
+        if floor_pts:
+            fmax = max(x[1][key] for x in floor_pts)
+            ax.axhline(fmax, color="k", ls=":", lw=1, label="largest noise floor")
         if size_stats:
             ns = sorted(size_stats)
-            ax.plot([size_stats[n]["ps"] for n in ns], [size_stats[n]["c_pre" if key == "rms_pre" else "c_all"]
-                                                          for n in ns], "*-", color="C8", ms=10,
-                    label="seed spread (std), sample size")
+            sk = "p_pre" if key == "rms_pre" else "p_all"
+            ns = [n for n in ns if np.isfinite(size_stats[n][sk])]
+            ax.plot([size_stats[n]["ps"] for n in ns], [size_stats[n][sk] for n in ns], "*-", color="C8", ms=11,
+                    label="two seeds apart (RMS dq, mean over pairs), by sample size")
             for n in ns:
-                ax.annotate(f"n={n}", (size_stats[n]["ps"], size_stats[n]["c_pre" if key == "rms_pre" else "c_all"]),
-                            fontsize=6.5, xytext=(3, -9), textcoords="offset points", color="C8")
+                ax.annotate(f"n={n}", (size_stats[n]["ps"], size_stats[n][sk]),
+                            fontsize=7, xytext=(3, -10), textcoords="offset points", color="C8")
+            if 2500 in size_stats and np.isfinite(size_stats[2500][sk]):
+                ax.axhline(size_stats[2500][sk], color="C8", ls="--", lw=1, label="two seeds apart at n = 2,500")
         ax.set_xscale("log")
         ax.set_yscale("log")
+        ax.set_ylim(bottom=YMIN)
         ax.set_xlabel("cost: particle-steps (loading stage; sample sizes: whole run)")
         ax.set_ylabel(what)
         ax.grid(True, which="both", alpha=0.3)
-    axs[0].legend(fontsize=7.5, loc="best")
+    axs[0].text(0.02, 0.02, "skin and sort_every agree to < 1e-7 before the peak (drawn at the axis)\n"
+                "red rings: unstable integration", transform=axs[0].transAxes, fontsize=7)
+    axs[1].legend(fontsize=7.5, loc="upper right")
     fig.suptitle("Cost against error, quick biaxial scene (2,500 disks unless n is given)")
     fig.tight_layout()
     fig.savefig(figdir / "cost_error.png", dpi=130)
@@ -632,69 +736,185 @@ def make_report(args, factors, load_runs, size_runs, sizes, prep, iso_dir, work)
       "Reference runs (zero error) are not drawn.\n")
     w("![curves](accuracy/curves.png)\n")
 
+    rel = timing_table(w, work)
     # --- defaults ----------------------------------------------------------------------------
-    w(defaults_text(R, size_stats))
+    w(defaults_text(R, size_stats, rel))
     (docs / "accuracy.md").write_text("\n".join(md) + "\n")
     # Machine-readable numbers for later use.
     out = {}
     for f in factors:
         out[f["key"]] = [dict(choice=choice_label(p, f["vary"]), ps=c, **er) for c, er, lab, p in series.get(f["key"], [])]
-    out["size"] = {str(n): dict(c_pre=v["c_pre"], c_all=v["c_all"], ps=v["ps"], stats=v["stats"])
+    out["size"] = {str(n): dict(c_pre=v["c_pre"], c_all=v["c_all"], p_pre=v["p_pre"], p_all=v["p_all"], ps=v["ps"],
+                                stats=v["stats"])
                    for n, v in size_stats.items()}
     (figdir / "results.json").write_text(json.dumps(out, indent=1, default=float))
     print(f"wrote {docs / 'accuracy.md'}, {figdir}/cost_error.png, curves.png, results.json")
 
 
-def defaults_text(R, size_stats):
-    """The defaults section: the rule and its outcome for each choice, numbers from the runs."""
+def defaults_text(R, size_stats, rel):
+    """The defaults section: yardsticks, the rule, and its outcome for each choice, all from the runs."""
     L = []
     w = L.append
     w("## Defaults chosen from the data\n")
-    ref = R(REF_NUM)
-    floor = [errors(R(P(dt=0.101)), R(P())) if R(P(dt=0.101)) and R(P()) and not R(P(dt=0.101))["failed"] else None,
-             errors(R(P(dt=0.0101)), ref) if R(P(dt=0.0101)) and ref and not R(P(dt=0.0101))["failed"] else None]
-    floor = [x for x in floor if x]
-    if not ref or not floor:
-        w("(incomplete: the reference or noise-floor runs are missing)\n")
-        return "\n".join(L)
-    f_pre = max(x["rms_pre"] for x in floor)
-    f_all = max(x["rms_all"] for x in floor)
-    f_pk = max(abs(x["d_peak_q"]) for x in floor)
-    spread = size_stats.get(2500)
-    s_pre = spread["c_pre"] if spread else float("nan")
-    s_all = spread["c_all"] if spread else float("nan")
-    s_pk = spread["stats"]["peak_q"][1] if spread else float("nan")
-    w(f"Yardsticks: the noise floor (dt x 1.01) is RMS dq = {f_pre:.3g} on [0, 1 %] and {f_all:.3g} on "
-      f"[0, 4 %], |d peak q| up to {f_pk:.3g}; the between-seed std at n = 2,500 is {s_pre:.3g} on [0, 1 %], "
-      f"{s_all:.3g} on [0, 4 %] and {s_pk:.3g} in peak q. Rule: a choice is *accurate enough* when its error on "
-      "[0, 1 %] is at most twice the noise floor and its whole-curve error and peak error are below half the "
-      "between-seed spread at the quick scene's size; among those the cheapest is chosen.\n")
 
-    def ok(p, refr):
-        r = R(p)
-        if not r or r["failed"] or not refr:
+    def E(p, refp):
+        r, ref = R(p), R(refp)
+        if not r or not ref or r["failed"] or ref["failed"]:
             return None
-        e = errors(r, refr)
-        good = e["rms_pre"] <= 2 * max(f_pre, 1e-12) and e["rms_all"] <= 0.5 * s_all and abs(e["d_peak_q"]) <= 0.5 * s_pk
-        return good, e, r
+        return errors(r, ref)
 
+    floor = [e for e in (E(P(dt=x), P()) for x in (0.097, 0.099, 0.101, 0.103)) if e]
+    sz = size_stats.get(2500)
+    if not floor or not sz or not R(REF_NUM) or not R(REF_QS):
+        w("(incomplete: the reference, noise-floor or seed runs are missing)\n")
+        return "\n".join(L)
+    f_pre = float(np.mean([e["rms_pre"] for e in floor]))
+    f_all = float(np.mean([e["rms_all"] for e in floor]))
+    f_pre_max = max(e["rms_pre"] for e in floor)
+    f_all_max = max(e["rms_all"] for e in floor)
+    f_pk = max(abs(e["d_peak_q"]) for e in floor)
+    s_pre, s_all = sz["p_pre"], sz["p_all"]
+    s_pk = sz["stats"]["peak_q"][1]
+    t_pre, t_all, t_pk = 2 * f_pre_max, 2 * f_all_max, 0.5 * s_pk
+    w(f"**Yardsticks.** Chaos (noise floor, {len(floor)} runs with dt_fraction 0.097 to 0.103 against 0.1): "
+      f"RMS dq {f_pre:.3g} on [0, 1 %] (largest {f_pre_max:.3g}) and {f_all:.3g} on [0, 4 %] (largest "
+      f"{f_all_max:.3g}), |d peak q| up to "
+      f"{f_pk:.3g}. Sample variability at n = 2,500 ({sz['k']} seeds): two seeds differ by RMS dq {s_pre:.3g} "
+      f"on [0, 1 %] and {s_all:.3g} on [0, 4 %]; peak q/sigma0 std {s_pk:.3g}. Changing a numerical choice "
+      "perturbs the trajectory, so even an exact change shows the chaotic floor; what matters is whether a "
+      "choice moves the result by more than the floor, and by more than the sample-to-sample spread that any "
+      "single run of the quick scene carries anyway.\n")
+    w(f"**Rule.** A choice is *accurate enough* when, against its reference, RMS dq on [0, 1 %] <= "
+      f"{t_pre:.3g} and RMS dq on [0, 4 %] <= {t_all:.3g} (twice the largest noise-floor values; after the "
+      "peak the difference is chaos-dominated, so the whole-curve test only rejects gross failures) and "
+      f"|d peak q| <= {t_pk:.3g} (half the seed std of the peak at n = 2,500). A time step "
+      "must also keep a margin to the stability limit: at most 2/3 of the smallest tested dt_fraction "
+      "that was unstable. Among accurate-enough choices the cheapest wins.\n")
+
+    def good(e):
+        return e is not None and e["rms_pre"] <= t_pre and e["rms_all"] <= t_all and abs(e["d_peak_q"]) <= t_pk
+
+    dts = (0.02, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3)
+    best = {}
+    for integ in ("gear", "verlet"):
+        unstable = [dt for dt in dts if (e := E(P(dt=dt, integrator=integ), REF_NUM)) and unstable_run(e)]
+        failed = [dt for dt in dts if (r := R(P(dt=dt, integrator=integ))) and r["failed"]]
+        lim = min(unstable + failed) if unstable + failed else None
+        ok = [dt for dt in dts if good(E(P(dt=dt, integrator=integ), REF_NUM)) and (lim is None or dt <= 2 / 3 * lim + 1e-9)]
+        acc = [dt for dt in dts if good(E(P(dt=dt, integrator=integ), REF_NUM))]
+        best[integ] = (max(ok) if ok else None, lim, acc)
     lines = []
-    for integ, dts in (("gear", (0.3, 0.2, 0.1, 0.05, 0.02)), ("verlet", (0.3, 0.2, 0.1, 0.05, 0.02))):
-        best = None
-        for dt in dts:
-            o = ok(P(dt=dt, integrator=integ), ref)
-            if o and o[0]:
-                best = (dt, o)
-                break
-        if best:
-            dt, (g, e, r) = best
-            lines.append((integ, dt, e, r))
-            w(f"- {integ}: largest accurate-enough dt_fraction = {dt:g} (RMS dq {e['rms_pre']:.3g} / "
-              f"{e['rms_all']:.3g}, d peak q {e['d_peak_q']:+.3g}, {r['ps_load']:.3g} particle-steps, "
-              f"{r['wall']:.0f} s).")
-        else:
-            w(f"- {integ}: no tested dt_fraction met the rule.")
+    for integ, (dt, lim, acc) in best.items():
+        if dt is None:
+            lines.append(f"{integ}: no tested dt_fraction met the rule")
+            continue
+        e = E(P(dt=dt, integrator=integ), REF_NUM)
+        lines.append(f"{integ}: accurate enough at dt_fraction {', '.join(f'{x:g}' for x in acc)}; unstable from "
+                     f"{lim:g}" + f"; chosen {dt:g} (RMS dq {e['rms_pre']:.3g} / {e['rms_all']:.3g}, d peak q "
+                     f"{e['d_peak_q']:+.3g})")
+    w("**Time step and integrator.** " + "; ".join(lines) + ".")
+    # Cost to reach the result: particle-steps / (relative rate per particle-step).
+    cost = {}
+    for integ, (dt, lim, acc) in best.items():
+        if dt is None:
+            continue
+        r = R(P(dt=dt, integrator=integ))
+        rr = rel.get(load_name(P(integrator=integ)), 1.0) if rel else 1.0
+        cost[integ] = (r["ps_load"], rr, r["ps_load"] / rr)
+    if len(cost) == 2:
+        g, v = cost["gear"], cost["verlet"]
+        win = "verlet" if v[2] < g[2] else "gear"
+        w(f" At those steps Gear needs {g[0]:.3g} particle-steps and Verlet {v[0]:.3g}; per particle-step Verlet "
+          f"runs at {v[1] / g[1]:.2f} times Gear's rate (timing runs), so Verlet costs {v[2] / g[2]:.2f} of Gear "
+          f"for the same accuracy. **Recommended: {win} at dt_fraction {best[win][0]:g}**" +
+          (" (now: gear at 0.1 in both scenes: change to the Verlet step for a factor "
+           f"{g[2] / v[2]:.1f} in cost, or keep Gear at 0.1, which is accurate but "
+           f"{'close to' if best['gear'][1] and 0.1 > 0.5 * best['gear'][1] else 'within'} its stability limit)."
+           if win == "verlet" else " (now: gear at 0.1 in both scenes: keep)."))
     w("")
+    # Precision.
+    fl = [(lab, E(P(real="float", **kw), P(**kw))) for lab, kw in
+          (("dt 0.1, I 1e-3", {}), ("dt 0.02, I 1e-3", dict(dt=0.02)), ("dt 0.1, I 1e-4", dict(I=1e-4)))]
+    fl = [(lab, e) for lab, e in fl if e]
+    if fl:
+        rf = rel.get(load_name(P(real="float"))) if rel else None
+        ok = all(good(e) for _, e in fl)
+        w("**Precision.** Float against double: " + "; ".join(
+            f"{lab}: RMS dq {e['rms_pre']:.3g} / {e['rms_all']:.3g}, d peak q {e['d_peak_q']:+.3g}" for lab, e in fl)
+          + f". {'All within' if ok else 'Not all within'} the rule" +
+          (f"; float runs at {rf:.2f} times double's rate per particle-step" if rf else "") +
+          ". Float perturbs the trajectory more than a 1 % change of dt does (its rounding is 1e-7, not 1e-16), "
+          "but the peak and the curve stay within the sample-to-sample spread. **Recommended: double** for the "
+          "results (the scenes' default), float acceptable where its speed-up matters (GPU, memory).\n")
+    # Skin.
+    if rel:
+        sk = [(k, rel.get(load_name(P(skin=k)))) for k in (0.05, 0.1, 0.2, 0.4)]
+        sk = [(k, v) for k, v in sk if v]
+        so = [(k, rel.get(load_name(P(sort=k)))) for k in (0, 20, 200)]
+        so = [(k, v) for k, v in so if v]
+        bk = max(sk, key=lambda x: x[1]) if sk else None
+        es = [E(P(skin=k), P()) for k in (0.05, 0.2, 0.4)]
+        es = [e for e in es if e]
+        pre_max = max(e["rms_pre"] for e in es) if es else float("nan")
+        w(f"**Skin and sorting.** The skin changes only the neighbour search: before the peak the curves agree to "
+          f"{pre_max:.1g} (rounding), after it they drift apart like any perturbed run. Rates relative to skin 0.1: "
+          + ", ".join(f"skin {k:g}: {v:.2f}" for k, v in sk) + "; sort_every " +
+          ", ".join(f"{k}: {v:.2f}" for k, v in so) + ". " +
+          (f"**Recommended: skin {bk[0]:g}**" + (" (now 0.1: keep)" if bk[0] == 0.1 else
+                                                 f" (now 0.1; the gain, {bk[1]:.2f}, is "
+                                                 f"{'small against the spread of repeated timings: keep 0.1 unless the timing table shows a clear gap' if bk[1] < 1.1 else 'worth the change'})")
+           if bk else "") + ", sort_every 20 (keep).\n")
+    # Inertial number.
+    rows = [(I, E(P(I=I), REF_QS)) for I in (1e-2, 3e-3, 1e-3, 3e-4)]
+    rows = [(I, e) for I, e in rows if e]
+    okI = [I for I, e in rows if good(e)]
+    low = E(P(I=1e-4), REF_QS2)
+    w("**Inertial number.** Against I = 1e-4: " + "; ".join(
+        f"I = {I:g}: RMS dq {e['rms_pre']:.3g} / {e['rms_all']:.3g}, d peak q {e['d_peak_q']:+.3g}" for I, e in rows)
+      + ". " + (f"Largest I that meets the rule: {max(okI):g}. " if okI else "No I above 1e-4 meets the rule. ") +
+      (f"I = 1e-4 against I = 1e-5: RMS dq {low['rms_pre']:.3g} / {low['rms_all']:.3g}, d peak q "
+       f"{low['d_peak_q']:+.3g}, so 1e-4 is {'quasi-static within the rule' if good(low) else 'not yet quasi-static by the rule'}. "
+       if low else "I = 1e-5 was not run (tier 2): I = 1e-4 is the quasi-static reference, an assumption "
+       "supported by the small change from 3e-4 to 1e-4. ") +
+      "The peak rises with I (inertia adds to the strength): I = 1e-2 and 3e-3 overshoot it well beyond the "
+      f"sample spread. **Recommended: quick scene I = {max(okI) if okI else 1e-4:g}** (now 1e-3"
+      + (": keep" if okI and max(okI) == 1e-3 else "") + "); **paper scene I = 1e-4** (the paper's value, "
+      "now 1e-4: keep).\n")
+    # Damping.
+    zr = [(z, E(P(zeta=z), REF_QS)) for z in (0.02, 0.1, 0.3)]
+    zr = [(z, e) for z, e in zr if e]
+    zl = [(z, E(P(zeta=z, I=1e-4), REF_QS)) for z in (0.02, 0.3)]
+    zl = [(z, e) for z, e in zl if e]
+    if zr:
+        bz = min(zr, key=lambda x: x[1]["rms_pre"])
+        w("**Damping ratio.** At I = 1e-3 against the I = 1e-4, zeta = 0.1 reference: " + "; ".join(
+            f"zeta {z:g}: RMS dq {e['rms_pre']:.3g} / {e['rms_all']:.3g}, d peak q {e['d_peak_q']:+.3g}" for z, e in zr)
+          + (". At I = 1e-4 against zeta 0.1: " + "; ".join(
+              f"zeta {z:g}: RMS dq {e['rms_pre']:.3g} / {e['rms_all']:.3g}, d peak q {e['d_peak_q']:+.3g}"
+              for z, e in zl) if zl else "") +
+          f". The effect of zeta is of the order of the spread between seeds; zeta {bz[0]:g} is closest to the "
+          f"quasi-static curve on [0, 1 %]. **Recommended: zeta = {0.1 if all(good(e) for _, e in zr if _ == 0.1) else bz[0]:g}** "
+          "(now 0.1 in both scenes: keep; the paper leaves zeta open).\n")
+    # Sample size.
+    ns = sorted(size_stats)
+    w("**Sample size.** Between-seed std of the peak q/sigma0: " + ", ".join(
+        f"n = {n}: {size_stats[n]['stats']['peak_q'][1]:.3g}" for n in ns if np.isfinite(size_stats[n]['stats']['peak_q'][1]))
+      + "; of the final void ratio: " + ", ".join(
+        f"{size_stats[n]['stats']['final_e'][1]:.2g}" for n in ns if np.isfinite(size_stats[n]['stats']['final_e'][1]))
+      + f" (from {', '.join(str(size_stats[n]['k']) for n in ns)} seeds: with so few seeds a std is itself "
+      "uncertain by 30 to 70 %, so the trend between neighbouring sizes is not resolved). ")
+    num = [e for e in (E(P(dt=dt, integrator=ig), REF_NUM) for ig in ("gear", "verlet") for dt in dts) if e and not unstable_run(e)]
+    num += [e for _, e in fl]
+    if num:
+        mx_pk = max(abs(e["d_peak_q"]) for e in num)
+        mx_pre = max(e["rms_pre"] for e in num)
+        mx_all = max(e["rms_all"] for e in num)
+        w(f"Over all stable dt, integrator and precision choices the largest |d peak q| is {mx_pk:.3g} and the "
+          f"largest RMS dq {mx_pre:.3g} on [0, 1 %] and {mx_all:.3g} on [0, 4 %], against a between-seed peak std "
+          f"of {s_pk:.3g} and seed-pair RMS dq of {s_pre:.3g} / {s_all:.3g} at n = 2,500: "
+          + ("the quick scene's accuracy is limited by its sample size (and the chaos of the post-peak path), "
+             "not by dt, the integrator or the precision." if mx_pk < s_pk and mx_pre < s_pre else
+             "some numerical choices move the result as much as changing the sample does.") + "\n")
     return "\n".join(L)
 
 
