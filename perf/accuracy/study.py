@@ -542,9 +542,21 @@ def make_report(args, factors, load_runs, size_runs, sizes, prep, iso_dir, work)
       "void ratio e and coordination z at 4 %.")
     w("- Dense cohesive packings are chaotic: after the peak, where cohesive contacts break and a band "
       "forms, any perturbation (a rounding difference) grows to a different post-peak path. The *noise floor* "
-      "table measures this: dt changed by 1 % (a negligible truncation change) gives curves as far apart as "
-      "any two statistically equivalent runs. An error at or below that floor is not a measurable error of the "
-      "choice. The sample-to-sample spread (seeds) at the same size is the physical yardstick.\n")
+      "table measures this: dt changed by 1 to 3 % (a negligible change of the truncation error) moves the "
+      "curve as much as a real change of the numerics would. An error at or below that floor is not a "
+      "measurable error of the choice. The sample-to-sample spread (seeds) at the same size is the physical "
+      "yardstick.")
+    w("- References, one per factor rather than one for all: the numerical choices (dt, integrator, precision) "
+      "against the smallest step (dt_fraction 0.01, Gear, double) at the quick scene's I = 1e-3, so that the "
+      "rate effect does not mask them; I and zeta against the smallest I (1e-4; and 1e-4 against 1e-5) at "
+      "dt_fraction 0.1, which the dt tables show to be converged to within the noise floor (checked again at "
+      "I = 1e-4 with dt_fraction 0.02); skin and sort period against the defaults (they change only the "
+      "neighbour search, so any difference is rounding). A single reference with the smallest step *and* the "
+      "smallest I (dt_fraction 0.01 at I = 1e-5, 2e10 particle-steps) was not affordable and would add "
+      "nothing the per-factor references do not show, since the factors' errors are each at the noise floor.")
+    w("- Runs whose integration is unstable but which the app did not stop (its check is an overlap larger "
+      "than a radius) are marked **unstable**: mean kinetic energy over ten times the reference's with a "
+      "wrong rise, or RMS dq > 0.5 on [0, 1 %].\n")
 
     # --- per-factor tables ----------------------------------------------------------
     series = {}  # factor key -> list of (cost, err dict, label)
@@ -737,6 +749,9 @@ def make_report(args, factors, load_runs, size_runs, sizes, prep, iso_dir, work)
     w("![curves](accuracy/curves.png)\n")
 
     rel = timing_table(w, work)
+    pr = read_result(prep)
+    if pr and not pr["failed"]:
+        SUMMARY["quick_steps"] = pr["steps"]
     # --- defaults ----------------------------------------------------------------------------
     w(defaults_text(R, size_stats, rel))
     (docs / "accuracy.md").write_text("\n".join(md) + "\n")
@@ -749,6 +764,9 @@ def make_report(args, factors, load_runs, size_runs, sizes, prep, iso_dir, work)
                    for n, v in size_stats.items()}
     (figdir / "results.json").write_text(json.dumps(out, indent=1, default=float))
     print(f"wrote {docs / 'accuracy.md'}, {figdir}/cost_error.png, curves.png, results.json")
+
+
+SUMMARY = {}
 
 
 def defaults_text(R, size_stats, rel):
@@ -865,21 +883,43 @@ def defaults_text(R, size_stats, rel):
                                                  f"{'small against the spread of repeated timings: keep 0.1 unless the timing table shows a clear gap' if bk[1] < 1.1 else 'worth the change'})")
            if bk else "") + ", sort_every 20 (keep).\n")
     # Inertial number.
-    rows = [(I, E(P(I=I), REF_QS)) for I in (1e-2, 3e-3, 1e-3, 3e-4)]
+    qs_ref = REF_QS2 if R(REF_QS2) and not R(REF_QS2)["failed"] else REF_QS
+    Is = [I for I in (1e-2, 3e-3, 1e-3, 3e-4, 1e-4) if I > qs_ref["I"]]
+    rows = [(I, E(P(I=I), qs_ref)) for I in Is]
     rows = [(I, e) for I, e in rows if e]
     okI = [I for I, e in rows if good(e)]
-    low = E(P(I=1e-4), REF_QS2)
-    w("**Inertial number.** Against I = 1e-4: " + "; ".join(
+    pk = [(I, R(P(I=I))["peak_q"]) for I in Is + [qs_ref["I"]] if R(P(I=I)) and not R(P(I=I))["failed"]]
+    prep = R(P())  # the loading-only run at the quick scene's I; the whole quick run's steps from the prep
+    qI = max(okI) if okI else qs_ref["I"]
+    extra = ""
+    if SUMMARY.get("quick_steps") and qI != 1e-3:
+        load_now = R(P())["load_steps"]
+        load_new = R(P(I=qI))["load_steps"] if R(P(I=qI)) else load_now * 1e-3 / qI
+        extra = (f" At I = {qI:g} the quick run takes {load_new - load_now:+d} steps, "
+                 f"{100 * (load_new - load_now) / SUMMARY['quick_steps']:+.0f} % of its {SUMMARY['quick_steps']} "
+                 "(preparation dominates).")
+    slow = [q for I, q in sorted(pk) if I <= 1e-3]
+    slow_text = ""
+    if slow:
+        mono = all(a <= b for a, b in zip(slow, slow[1:])) or all(a >= b for a, b in zip(slow, slow[1:]))
+        slow_text = (f"from 1e-3 down the peaks span {max(slow) - min(slow):.3f}, above the peak's noise floor "
+                     f"({f_pk:.2g}) but below one seed std ({s_pk:.2g}), and {'monotonically' if mono else 'not monotonically'} "
+                     "in I: the approach to the quasi-static limit is at the edge of what one sample resolves.")
+    w(f"**Inertial number.** Against I = {qs_ref['I']:g}: " + "; ".join(
         f"I = {I:g}: RMS dq {e['rms_pre']:.3g} / {e['rms_all']:.3g}, d peak q {e['d_peak_q']:+.3g}" for I, e in rows)
-      + ". " + (f"Largest I that meets the rule: {max(okI):g}. " if okI else "No I above 1e-4 meets the rule. ") +
-      (f"I = 1e-4 against I = 1e-5: RMS dq {low['rms_pre']:.3g} / {low['rms_all']:.3g}, d peak q "
-       f"{low['d_peak_q']:+.3g}, so 1e-4 is {'quasi-static within the rule' if good(low) else 'not yet quasi-static by the rule'}. "
-       if low else "I = 1e-5 was not run (tier 2): I = 1e-4 is the quasi-static reference, an assumption "
-       "supported by the small change from 3e-4 to 1e-4. ") +
-      "The peak rises with I (inertia adds to the strength): I = 1e-2 and 3e-3 overshoot it well beyond the "
-      f"sample spread. **Recommended: quick scene I = {max(okI) if okI else 1e-4:g}** (now 1e-3"
-      + (": keep" if okI and max(okI) == 1e-3 else "") + "); **paper scene I = 1e-4** (the paper's value, "
-      "now 1e-4: keep).\n")
+      + ". Peak q/sigma0 by I: " + ", ".join(f"{I:g}: {q:.3f}" for I, q in pk) + ". "
+      + (f"Largest I that meets the rule: {max(okI):g}. " if okI else f"No I above {qs_ref['I']:g} meets the rule. ")
+      + ("" if qs_ref is REF_QS2 else "I = 1e-5 was not run (tier 2): I = 1e-4 is the quasi-static reference. ")
+      + "Above I = 1e-3 the peak rises fast with I (inertia adds to the strength: "
+      + ", ".join(f"{e['d_peak_q']:+.2f} at {I:g}" for I, e in rows if I > 1e-3) + "); "
+      + slow_text
+      + f" **Recommended: quick scene I = {qI:g}** (now 1e-3" + (": keep)." if qI == 1e-3 else
+                                                              f"; by the rule, I = 1e-3 misses narrowly on the peak, "
+                                                              f"so {qI:g} is the safer default.{extra} Keeping 1e-3 "
+                                                              "is defensible for a demonstration run).")
+      + " **Paper scene I = 1e-4** (the paper's value; "
+      + (f"against I = 1e-5 it meets the rule" if good(E(P(I=1e-4), REF_QS2)) else "against I = 1e-5 it misses the rule")
+      + "; now 1e-4: keep).\n")
     # Damping.
     zr = [(z, E(P(zeta=z), REF_QS)) for z in (0.02, 0.1, 0.3)]
     zr = [(z, e) for z, e in zr if e]
@@ -892,7 +932,10 @@ def defaults_text(R, size_stats, rel):
           + (". At I = 1e-4 against zeta 0.1: " + "; ".join(
               f"zeta {z:g}: RMS dq {e['rms_pre']:.3g} / {e['rms_all']:.3g}, d peak q {e['d_peak_q']:+.3g}"
               for z, e in zl) if zl else "") +
-          f". The effect of zeta is of the order of the spread between seeds; zeta {bz[0]:g} is closest to the "
+          f". The largest shift of the peak by zeta is {max(abs(e['d_peak_q']) for _, e in zr + zl):.3g} "
+          f"({'below' if max(abs(e['d_peak_q']) for _, e in zr + zl) < s_pk else 'above'} one seed std, {s_pk:.2g}); "
+          "the peak grows with zeta at both rates (viscous forces carry part of the load); zeta "
+          f"{bz[0]:g} is closest to the "
           f"quasi-static curve on [0, 1 %]. **Recommended: zeta = {0.1 if all(good(e) for _, e in zr if _ == 0.1) else bz[0]:g}** "
           "(now 0.1 in both scenes: keep; the paper leaves zeta open).\n")
     # Sample size.
@@ -902,7 +945,16 @@ def defaults_text(R, size_stats, rel):
       + "; of the final void ratio: " + ", ".join(
         f"{size_stats[n]['stats']['final_e'][1]:.2g}" for n in ns if np.isfinite(size_stats[n]['stats']['final_e'][1]))
       + f" (from {', '.join(str(size_stats[n]['k']) for n in ns)} seeds: with so few seeds a std is itself "
-      "uncertain by 30 to 70 %, so the trend between neighbouring sizes is not resolved). ")
+      "uncertain by 30 to 70 %, so the trend between neighbouring sizes is not resolved). Means by n: peak q "
+      + ", ".join(f"{size_stats[n]['stats']['peak_q'][0]:.2f}" for n in ns) + "; residual q (last quarter) "
+      + ", ".join(f"{size_stats[n]['stats']['residual'][0]:.2f}" for n in ns) + "; e(4 %) "
+      + ", ".join(f"{size_stats[n]['stats']['final_e'][0]:.4f}" for n in ns) + "; iso e "
+      + ", ".join(f"{size_stats[n]['stats']['iso_e'][0]:.4f}" for n in ns)
+      + f" (n = {', '.join(str(n) for n in ns)}). The isotropic state does not depend on n; the peak only "
+      f"mildly ({size_stats[2500]['stats']['peak_q'][0]:.2f} at 2,500, {size_stats[ns[-1]]['stats']['peak_q'][0]:.2f} "
+      f"at {ns[-1]:,}); the post-peak part does: the band has a width of some grain diameters whatever the cell, "
+      "so a larger cell softens further by 4 % (lower residual q, less dilation). The quick scene's post-peak "
+      "numbers are a property of its 2,500-disk cell, not estimates of the paper scene's. ")
     num = [e for e in (E(P(dt=dt, integrator=ig), REF_NUM) for ig in ("gear", "verlet") for dt in dts) if e and not unstable_run(e)]
     num += [e for _, e in fl]
     if num:
