@@ -87,7 +87,8 @@ FACTORS = [
          runs=[P(zeta=z, I=1e-4) for z in (0.02, 0.1, 0.3)], tier=2),
     dict(key="I_low", title="Inertial number against I = 1e-5 (tier 2)", label="I", vary="I", ref=REF_QS2,
          runs=[P(I=x) for x in (1e-3, 3e-4, 1e-4, 1e-5)], tier=2),
-    dict(key="dt_at_Iref", title="Time step at I = 1e-4 (tier 2)", label="dt_fraction", vary="dt",
+    dict(key="dt_at_Iref", title="Time step at I = 1e-4 (tier 2)", label="dt_fraction, integrator",
+         vary=("dt", "integrator"),
          ref=P(I=1e-4, dt=0.02), runs=[P(I=1e-4, dt=x) for x in (0.02, 0.1, 0.2)] + [P(I=1e-4, dt=0.2, integrator="verlet")],
          tier=2),
 ]
@@ -173,6 +174,26 @@ def size_run(n, seed, prep=False):
     sc["biaxial"]["output_strain"] = OUTPUT_STRAIN
     sc["output"] = dict(progress_seconds=60.0)
     return Run(f"size-n{n}-seed{seed}", sc, "openmp", n, "size", seed=seed)
+
+
+# Whole quick runs (preparation included, seed 1) with other numerics: the cost and the result of
+# the recommended settings where they also change the preparation. name -> (numerics, I)
+FULL = {
+    "full-verlet-dt0.2": (dict(integrator="verlet", dt_fraction=0.2), 1e-3),
+    "full-verlet-dt0.2-I3e-4": (dict(integrator="verlet", dt_fraction=0.2), 3e-4),
+    "full-gear-dt0.1-I3e-4": (dict(integrator="gear", dt_fraction=0.1), 3e-4),
+}
+
+
+def full_run(name, numerics, I, seeds=(1, 2)):
+    out = []
+    for seed in seeds:
+        r = size_run(2500, seed)
+        r.scene["numerics"] = dict(numerics)
+        r.scene["biaxial"]["inertial_number"] = I
+        r.name = f"{name}-n2500-seed{seed}"
+        out.append(r)
+    return out
 
 
 def app_path(preset):
@@ -403,6 +424,13 @@ def main():
                 r = add(r)
             r.dir = work / "runs" / r.name
             size_runs[(n, s)] = r
+    full_runs = {}
+    for name, (num, I) in FULL.items():
+        for r in full_run(name, num, I):
+            r.dir = work / "runs" / r.name
+            if not only or "full" in only:
+                r = add(r)
+            full_runs[r.name] = r
 
     if not args.report_only:
         # Lane 0: the preparation, then the sample sizes, large first; lane 1: the loading runs,
@@ -418,7 +446,7 @@ def main():
         log(f"timing: {len(timing)} runs, one at a time")
         schedule([timing], tj, lambda: (prep.dir / "summary.json").exists(), log)
 
-    make_report(args, factors, load_runs, size_runs, sizes, prep, iso_dir, work)
+    make_report(args, factors, load_runs, size_runs, sizes, prep, iso_dir, work, full_runs)
 
 
 def timing_runs(iso_dir, work):
@@ -471,7 +499,7 @@ def timing_table(w, work):
             continue
         xs = [x for x, _ in v]
         m = float(np.median(xs))
-        rel[load_name(p)] = m / base
+        rel[load_name(p)] = (m / base, min(xs) / base, max(xs) / base)
         lab = ", ".join(f"{k} = {p[k]}" for k in p if p[k] != DEFAULT[k]) or "default (gear, double, skin 0.1, sort 20)"
         w(f"| {lab} | {len(xs)} | {m:.3g} | {min(xs):.3g} | {max(xs):.3g} | {m / base:.2f} | "
           f"{', '.join(f'{l:.1f}' for _, l in v)} |")
@@ -479,7 +507,7 @@ def timing_table(w, work):
     return rel
 
 
-def make_report(args, factors, load_runs, size_runs, sizes, prep, iso_dir, work):
+def make_report(args, factors, load_runs, size_runs, sizes, prep, iso_dir, work, full_runs):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -651,6 +679,40 @@ def make_report(args, factors, load_runs, size_runs, sizes, prep, iso_dir, work)
                              curves=qs)
     w("")
 
+    # --- whole quick runs with other numerics -----------------------------------------
+    w("## The whole quick scene with other numerics\n")
+    w("`scenes/quick.toml` from scratch (shaking, compression and re-equilibration use the same numerics), "
+      "seeds 1 and 2, against the same seeds with the scene's defaults (Gear, dt_fraction 0.1, I = 1e-3). "
+      "Cost of the whole run; d = difference to the default run of the same seed. Changing the preparation's "
+      "numerics gives a different packing (as a new seed would, though with the same radii and nearly the same "
+      "iso e and z), so where the integrator or dt changes, read the differences against the seed-pair spread "
+      "of the sample-size table, not against the noise floor; the Gear I = 3e-4 rows share the default's "
+      "preparation and differ only in the loading rate.\n")
+    w("| numerics | seed | steps | particle-steps | wall s | iso e | iso z | peak q | peak eps11 (%) | e(4 %) | z(4 %) | "
+      "d iso e | d peak q | RMS dq 0-1 % | RMS dq 0-4 % |")
+    w("|" + " --- |" * 15)
+    for seed in (1, 2):
+        base = read_result(size_runs[(2500, seed)]) if (2500, seed) in size_runs else None
+        rows_ = [("gear, dt 0.1, I 1e-3 (quick.toml)", base)]
+        for name in FULL:
+            rr = full_runs.get(f"{name}-n2500-seed{seed}")
+            rows_.append((name.replace("full-", ""), read_result(rr) if rr else None))
+        for lab, r in rows_:
+            if r is None or r["failed"]:
+                w(f"| {lab} | {seed} | {'not run' if r is None else 'failed'} |" + " |" * 12)
+                continue
+            d = errors(r, base) if base and not base["failed"] and r is not base else None
+            if d is not None and lab == "gear-dt0.1-I3e-4":
+                SUMMARY.setdefault("full_I", []).append((seed, d["d_peak_q"]))
+            if d is not None and lab == "verlet-dt0.2":
+                SUMMARY.setdefault("full", []).append((seed, r["steps"], base["steps"], r["iso_e"] - base["iso_e"],
+                                                       r["iso_z"] - base["iso_z"], d["d_peak_q"]))
+            w(f"| {lab} | {seed} | {r['steps']} | {r['ps_total']:.3g} | {r['wall']:.0f} | {r['iso_e']:.4f} | "
+              f"{r['iso_z']:.3f} | {r['peak_q']:.3f} | {100 * r['peak_eps']:.3f} | {r['final_e']:.4f} | "
+              f"{r['final_z']:.3f} | " + (f"{r['iso_e'] - base['iso_e']:+.4f} | {d['d_peak_q']:+.3f} | "
+                                           f"{d['rms_pre']:.3g} | {d['rms_all']:.3g} |" if d else "- | - | - | - |"))
+    w("")
+
     # --- figures --------------------------------------------------------------------------
     fig, axs = plt.subplots(1, 2, figsize=(14, 6.5))
     styles = dict(dt_gear=("o-", "C0"), dt_verlet=("s-", "C1"), precision=("^", "C2"), noise=("x", "k"),
@@ -754,6 +816,10 @@ def make_report(args, factors, load_runs, size_runs, sizes, prep, iso_dir, work)
         SUMMARY["quick_steps"] = pr["steps"]
     # --- defaults ----------------------------------------------------------------------------
     w(defaults_text(R, size_stats, rel))
+    if SUMMARY.get("lines"):
+        at = next(k for k, x in enumerate(md) if x.startswith("## Method"))
+        md[at:at] = ["## Summary\n"] + [f"- {x}" for x in SUMMARY["lines"]] + [
+            "- Recommended defaults: the table at the end of the page, chosen by the rule stated there.\n"]
     (docs / "accuracy.md").write_text("\n".join(md) + "\n")
     # Machine-readable numbers for later use.
     out = {}
@@ -767,6 +833,7 @@ def make_report(args, factors, load_runs, size_runs, sizes, prep, iso_dir, work)
 
 
 SUMMARY = {}
+REC = {}
 
 
 def defaults_text(R, size_stats, rel):
@@ -791,6 +858,9 @@ def defaults_text(R, size_stats, rel):
     f_pre_max = max(e["rms_pre"] for e in floor)
     f_all_max = max(e["rms_all"] for e in floor)
     f_pk = max(abs(e["d_peak_q"]) for e in floor)
+    fi = E(P(dt=0.101, I=1e-4), REF_QS)
+    if fi:
+        SUMMARY["floor_Iref"] = fi["rms_pre"]
     s_pre, s_all = sz["p_pre"], sz["p_all"]
     s_pk = sz["stats"]["peak_q"][1]
     t_pre, t_all, t_pk = 2 * f_pre_max, 2 * f_all_max, 0.5 * s_pk
@@ -837,25 +907,50 @@ def defaults_text(R, size_stats, rel):
         if dt is None:
             continue
         r = R(P(dt=dt, integrator=integ))
-        rr = rel.get(load_name(P(integrator=integ)), 1.0) if rel else 1.0
+        rr = rel.get(load_name(P(integrator=integ)), (1.0,))[0] if rel else 1.0
         cost[integ] = (r["ps_load"], rr, r["ps_load"] / rr)
     if len(cost) == 2:
         g, v = cost["gear"], cost["verlet"]
         win = "verlet" if v[2] < g[2] else "gear"
         w(f" At those steps Gear needs {g[0]:.3g} particle-steps and Verlet {v[0]:.3g}; per particle-step Verlet "
-          f"runs at {v[1] / g[1]:.2f} times Gear's rate (timing runs), so Verlet costs {v[2] / g[2]:.2f} of Gear "
+          
+          + (f"runs at {v[1] / g[1]:.2f} times Gear's rate (timing runs)" if rel else
+             "is assumed to cost as much as Gear's (no timing runs)") +
+          f", so Verlet costs {v[2] / g[2]:.2f} of Gear "
           f"for the same accuracy. **Recommended: {win} at dt_fraction {best[win][0]:g}**" +
           (" (now: gear at 0.1 in both scenes: change to the Verlet step for a factor "
            f"{g[2] / v[2]:.1f} in cost, or keep Gear at 0.1, which is accurate but "
            f"{'close to' if best['gear'][1] and 0.1 > 0.5 * best['gear'][1] else 'within'} its stability limit)."
            if win == "verlet" else " (now: gear at 0.1 in both scenes: keep)."))
+        REC["integrator"] = (win, f"{v[2] / g[2]:.2f} of Gear's cost at equal accuracy" if win == "verlet" else
+                             f"Verlet would cost {v[2] / g[2]:.2f} of Gear")
+        REC["dt"] = (best[win][0], f"largest accurate-enough step with margin; unstable from {best[win][1]:g}")
+        REC["gear_dt"] = (best["gear"][0], f"unstable from {best['gear'][1]:g}")
+    if SUMMARY.get("full"):
+        fu = SUMMARY["full"]
+        w(" From scratch (preparation included) the quick scene with Verlet at 0.2 takes "
+          + ", ".join(f"{a} steps against {b} (seed {sd})" for sd, a, b, *_ in fu)
+          + "; iso e differs by " + ", ".join(f"{x:+.4f}" for *_, x, _, _ in fu) + " and iso z by "
+          + ", ".join(f"{x:+.3f}" for *_, x, _ in fu) + ", the peak by " + ", ".join(f"{x:+.3f}" for *_, x in fu)
+          + f" (a different packing: compare with the seed std {s_pk:.2g}).")
+    w(" SPEC.md names Gear as the scheme to implement (Verlet as the alternative to compare with); if the "
+      f"scenes should follow it, Gear at dt_fraction {best['gear'][0]:g} is accurate, at "
+      f"{(1 / best['gear'][0]) / (1 / best['verlet'][0]) if best['gear'][0] and best['verlet'][0] else float('nan'):.1f} times the "
+      f"steps and with a margin of {(best['gear'][1] or float('nan')) / (best['gear'][0] or float('nan')):.1f} to its instability.")
+    # The paper's rate.
+    at = [(lab, E(p, P(I=1e-4, dt=0.02))) for lab, p in (("Gear 0.1", P(I=1e-4)), ("Verlet 0.2", P(I=1e-4, dt=0.2, integrator="verlet")))]
+    at = [(lab, e) for lab, e in at if e]
+    if at:
+        w(" At the paper's rate (I = 1e-4, against Gear with dt_fraction 0.02): " + "; ".join(
+            f"{lab}: RMS dq {e['rms_pre']:.3g} / {e['rms_all']:.3g}, d peak q {e['d_peak_q']:+.3g}" for lab, e in at)
+          + f" (noise floor at I = 1e-4: RMS dq {SUMMARY.get('floor_Iref', float('nan')):.3g} on [0, 1 %]).")
     w("")
     # Precision.
     fl = [(lab, E(P(real="float", **kw), P(**kw))) for lab, kw in
           (("dt 0.1, I 1e-3", {}), ("dt 0.02, I 1e-3", dict(dt=0.02)), ("dt 0.1, I 1e-4", dict(I=1e-4)))]
     fl = [(lab, e) for lab, e in fl if e]
     if fl:
-        rf = rel.get(load_name(P(real="float"))) if rel else None
+        rf = rel.get(load_name(P(real="float")), (None,))[0] if rel else None
         ok = all(good(e) for _, e in fl)
         w("**Precision.** Float against double: " + "; ".join(
             f"{lab}: RMS dq {e['rms_pre']:.3g} / {e['rms_all']:.3g}, d peak q {e['d_peak_q']:+.3g}" for lab, e in fl)
@@ -864,24 +959,32 @@ def defaults_text(R, size_stats, rel):
           ". Float perturbs the trajectory more than a 1 % change of dt does (its rounding is 1e-7, not 1e-16), "
           "but the peak and the curve stay within the sample-to-sample spread. **Recommended: double** for the "
           "results (the scenes' default), float acceptable where its speed-up matters (GPU, memory).\n")
+        REC["real"] = ("double", f"float differs by up to {max(abs(e['d_peak_q']) for _, e in fl):.2g} in peak q"
+                       + (f" and runs {rf:.2f}x as fast" if rf else ""))
     # Skin.
     if rel:
         sk = [(k, rel.get(load_name(P(skin=k)))) for k in (0.05, 0.1, 0.2, 0.4)]
         sk = [(k, v) for k, v in sk if v]
         so = [(k, rel.get(load_name(P(sort=k)))) for k in (0, 20, 200)]
         so = [(k, v) for k, v in so if v]
-        bk = max(sk, key=lambda x: x[1]) if sk else None
+        base = rel.get(load_name(P()))
+        bk = max(sk, key=lambda x: x[1][0]) if sk else None
+        # A clear gain: the slowest repetition of the best skin beats the fastest of skin 0.1.
+        clear = bk is not None and base is not None and bk[0] != 0.1 and bk[1][1] > base[2]
         es = [E(P(skin=k), P()) for k in (0.05, 0.2, 0.4)]
         es = [e for e in es if e]
         pre_max = max(e["rms_pre"] for e in es) if es else float("nan")
+        skin_rec = bk[0] if clear else 0.1
+        REC["skin"] = (skin_rec, f"{'fastest, clear of the timing spread' if clear else 'no skin is clearly faster than 0.1 within the timing spread'}; results identical to rounding")
         w(f"**Skin and sorting.** The skin changes only the neighbour search: before the peak the curves agree to "
-          f"{pre_max:.1g} (rounding), after it they drift apart like any perturbed run. Rates relative to skin 0.1: "
-          + ", ".join(f"skin {k:g}: {v:.2f}" for k, v in sk) + "; sort_every " +
-          ", ".join(f"{k}: {v:.2f}" for k, v in so) + ". " +
-          (f"**Recommended: skin {bk[0]:g}**" + (" (now 0.1: keep)" if bk[0] == 0.1 else
-                                                 f" (now 0.1; the gain, {bk[1]:.2f}, is "
-                                                 f"{'small against the spread of repeated timings: keep 0.1 unless the timing table shows a clear gap' if bk[1] < 1.1 else 'worth the change'})")
-           if bk else "") + ", sort_every 20 (keep).\n")
+          f"{pre_max:.1g} (rounding), after it they drift apart like any perturbed run. Median rates relative to "
+          "skin 0.1 (min to max of the repetitions): "
+          + ", ".join(f"skin {k:g}: {v[0]:.2f} ({v[1]:.2f} to {v[2]:.2f})" for k, v in sk) + "; sort_every " +
+          ", ".join(f"{k}: {v[0]:.2f} ({v[1]:.2f} to {v[2]:.2f})" for k, v in so) + ". " +
+          f"**Recommended: skin {skin_rec:g}** (now 0.1: {'keep' if skin_rec == 0.1 else 'change'}; "
+          + ("the gain is larger than the spread of repeated timings" if clear else
+             "no variant is faster by more than the spread of repeated timings on this shared machine")
+          + "), sort_every 20 (keep).\n")
     # Inertial number.
     qs_ref = REF_QS2 if R(REF_QS2) and not R(REF_QS2)["failed"] else REF_QS
     Is = [I for I in (1e-2, 3e-3, 1e-3, 3e-4, 1e-4) if I > qs_ref["I"]]
@@ -913,6 +1016,12 @@ def defaults_text(R, size_stats, rel):
       + "Above I = 1e-3 the peak rises fast with I (inertia adds to the strength: "
       + ", ".join(f"{e['d_peak_q']:+.2f} at {I:g}" for I, e in rows if I > 1e-3) + "); "
       + slow_text
+      + ((" On seeds " + ", ".join(str(sd) for sd, _ in SUMMARY["full_I"]) + " from scratch, I = 3e-4 changes the peak "
+          "against 1e-3 by " + ", ".join(f"{x:+.3f}" for _, x in SUMMARY["full_I"])
+          + (f" (on the shared iso sample {R(P(I=3e-4))['peak_q'] - R(P())['peak_q']:+.3f})" if R(P(I=3e-4)) else "")
+          + (": the same sign on every sample, so the lower peak at I = 1e-3 is a systematic rate effect, not chaos."
+             if len({x > 0 for _, x in SUMMARY["full_I"]} | ({R(P(I=3e-4))['peak_q'] > R(P())['peak_q']} if R(P(I=3e-4)) else set())) == 1
+             else ": the sign changes between samples, so the shift is not resolved.")) if SUMMARY.get("full_I") else "")
       + f" **Recommended: quick scene I = {qI:g}** (now 1e-3" + (": keep)." if qI == 1e-3 else
                                                               f"; by the rule, I = 1e-3 misses narrowly on the peak, "
                                                               f"so {qI:g} is the safer default.{extra} Keeping 1e-3 "
@@ -920,6 +1029,7 @@ def defaults_text(R, size_stats, rel):
       + " **Paper scene I = 1e-4** (the paper's value; "
       + (f"against I = 1e-5 it meets the rule" if good(E(P(I=1e-4), REF_QS2)) else "against I = 1e-5 it misses the rule")
       + "; now 1e-4: keep).\n")
+    REC["I"] = (qI, 1e-4)
     # Damping.
     zr = [(z, E(P(zeta=z), REF_QS)) for z in (0.02, 0.1, 0.3)]
     zr = [(z, e) for z, e in zr if e]
@@ -938,6 +1048,7 @@ def defaults_text(R, size_stats, rel):
           f"{bz[0]:g} is closest to the "
           f"quasi-static curve on [0, 1 %]. **Recommended: zeta = {0.1 if all(good(e) for _, e in zr if _ == 0.1) else bz[0]:g}** "
           "(now 0.1 in both scenes: keep; the paper leaves zeta open).\n")
+        REC["zeta"] = 0.1 if all(good(e) for _, e in zr if _ == 0.1) else bz[0]
     # Sample size.
     ns = sorted(size_stats)
     w("**Sample size.** Between-seed std of the peak q/sigma0: " + ", ".join(
@@ -967,6 +1078,57 @@ def defaults_text(R, size_stats, rel):
           + ("the quick scene's accuracy is limited by its sample size (and the chaos of the post-peak path), "
              "not by dt, the integrator or the precision." if mx_pk < s_pk and mx_pre < s_pre else
              "some numerical choices move the result as much as changing the sample does.") + "\n")
+    # Summary for the top of the page.
+    S = []
+    g, v = best.get("gear"), best.get("verlet")
+    if g and v:
+        S.append(f"Stability: Gear is stable up to dt_fraction {max(x for x in dts if x < (g[1] or 9)):g} and unstable "
+                 f"from {g[1]:g}; Verlet is stable up to {max(x for x in dts if x < (v[1] or 9)):g} and unstable from "
+                 f"{v[1]:g}. The app stopped none of these runs (its check is an overlap larger than a radius).")
+    e01 = E(P(dt=0.1), REF_NUM)
+    e02 = E(P(dt=0.02), REF_NUM)
+    if e01 and e02:
+        S.append(f"Time step (Gear, against 0.01): dt_fraction 0.1 RMS dq {e01['rms_pre']:.3g} on [0, 1 %], "
+                 f"d peak q {e01['d_peak_q']:+.3g}; 0.02: {e02['rms_pre']:.3g}, {e02['d_peak_q']:+.3g}; noise floor "
+                 f"{f_pre:.3g} (mean, largest {f_pre_max:.3g}), |d peak q| up to {f_pk:.3g}. Stable steps are "
+                 "indistinguishable from the smallest one beyond the chaotic floor.")
+    if fl:
+        S.append(f"Float against double: RMS dq up to {max(e['rms_pre'] for _, e in fl):.3g} on [0, 1 %], |d peak q| up "
+                 f"to {max(abs(e['d_peak_q']) for _, e in fl):.3g}, within the seed spread.")
+    if pk:
+        S.append("Inertial number: peak q/sigma0 " + ", ".join(f"{q:.2f} at {I:g}" for I, q in pk) + ".")
+    S.append(f"Seeds: at n = 2,500 the peak q/sigma0 has a std of {s_pk:.3g} between seeds and two seeds' curves "
+             f"differ by RMS {s_pre:.3g} on [0, 1 %]; numerical choices that are stable move the result less than "
+             "a change of sample does. The post-peak curve depends on the cell size (residual q "
+             + ", ".join(f"{size_stats[n]['stats']['residual'][0]:.2f} at n = {n}" for n in ns) + ").")
+    SUMMARY["lines"] = S
+    if REC:
+        w("### Recommended defaults\n")
+        w("| key | quick now | quick recommended | paper now | paper recommended | why |")
+        w("| --- | --- | --- | --- | --- | --- |")
+        quick, paper = base_scene(), tomllib.load(open(PAPER_SCENE, "rb"))
+
+        def now(sc, sec, key, default):
+            return sc.get(sec, {}).get(key, default)
+        if "integrator" in REC:
+            w(f"| `[numerics] integrator` | {now(quick, 'numerics', 'integrator', 'gear')} | {REC['integrator'][0]} | "
+              f"{now(paper, 'numerics', 'integrator', 'gear')} | {REC['integrator'][0]} | {REC['integrator'][1]} |")
+            w(f"| `[numerics] dt_fraction` | {now(quick, 'numerics', 'dt_fraction', 0.1):g} | {REC['dt'][0]:g} "
+              f"({REC['gear_dt'][0]:g} if Gear is kept) | {now(paper, 'numerics', 'dt_fraction', 0.1):g} | "
+              f"{REC['dt'][0]:g} ({REC['gear_dt'][0]:g} with Gear) | {REC['dt'][1]}; Gear {REC['gear_dt'][1]} |")
+        if "skin" in REC:
+            w(f"| `[numerics] skin` | {now(quick, 'numerics', 'skin', 0.1):g} | {REC['skin'][0]:g} | "
+              f"{now(paper, 'numerics', 'skin', 0.1):g} | {REC['skin'][0]:g} | {REC['skin'][1]} |")
+        if "real" in REC:
+            w(f"| build (DEM_REAL) | double | double | double | double | {REC['real'][1]} |")
+        if "I" in REC:
+            w(f"| `[biaxial] inertial_number` | {now(quick, 'biaxial', 'inertial_number', 1e-4):g} | {REC['I'][0]:g} | "
+              f"{now(paper, 'biaxial', 'inertial_number', 1e-4):g} | {REC['I'][1]:g} | see above |")
+        if "zeta" in REC:
+            w(f"| `[contact] zeta` | {now(quick, 'contact', 'zeta', 0.1):g} | {REC['zeta']:g} | "
+              f"{now(paper, 'contact', 'zeta', 0.1):g} | {REC['zeta']:g} | closest to the quasi-static curve; its "
+              "effect is below the seed spread |")
+        w("")
     return "\n".join(L)
 
 
