@@ -714,9 +714,9 @@ def make_report(args, factors, load_runs, size_runs, sizes, prep, iso_dir, work,
     w("")
 
     # --- figures --------------------------------------------------------------------------
-    fig, axs = plt.subplots(1, 2, figsize=(14, 6.5))
+    fig, axs = plt.subplots(1, 2, figsize=(14, 7.8))
     styles = dict(dt_gear=("o-", "C0"), dt_verlet=("s-", "C1"), precision=("^", "C2"), noise=("x", "k"),
-                  skin=("d", "C4"), I=("v-", "C3"), zeta=("P", "C5"), I_low=("v--", "C6"), dt_at_Iref=("o--", "C7"),
+                  skin=("d", "C4"), I=("v-", "C3"), zeta=("P", "C5"), I_low=("v--", "C6"), dt_at_Iref=("o", "C7"),
                   zeta_low=("P", "C9"), noise_Iref=("x", "C7"))
     names = dict(dt_gear="dt, Gear", dt_verlet="dt, Verlet", precision="float vs double", noise="noise floor (dt x 0.97..1.03)",
                  skin="skin / sort_every", I="inertial number I (vs 1e-4)", zeta="zeta at I = 1e-3 (vs I = 1e-4)",
@@ -738,7 +738,7 @@ def make_report(args, factors, load_runs, size_runs, sizes, prep, iso_dir, work,
                 if fk in SAME_I and unstable_run(er):
                     ax.plot([c], [y], "o", ms=13, mfc="none", mec="r")
                 if fk in labelled:
-                    ax.annotate(lab.split(",")[0], (c, y), fontsize=7, xytext=(3, 3), textcoords="offset points",
+                    ax.annotate(lab if fk == "dt_at_Iref" else lab.split(",")[0], (c, y), fontsize=7, xytext=(3, 3), textcoords="offset points",
                                 color=col)
         if floor_pts:
             fmax = max(x[1][key] for x in floor_pts)
@@ -762,9 +762,10 @@ def make_report(args, factors, load_runs, size_runs, sizes, prep, iso_dir, work,
         ax.grid(True, which="both", alpha=0.3)
     axs[0].text(0.02, 0.02, "skin and sort_every agree to < 1e-7 before the peak (drawn at the axis)\n"
                 "red rings: unstable integration", transform=axs[0].transAxes, fontsize=7)
-    axs[1].legend(fontsize=7.5, loc="upper right")
+    hs, ls = axs[1].get_legend_handles_labels()
+    fig.legend(hs, ls, fontsize=8, loc="lower center", ncol=4, frameon=False)
     fig.suptitle("Cost against error, quick biaxial scene (2,500 disks unless n is given)")
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.13, 1, 1))
     fig.savefig(figdir / "cost_error.png", dpi=130)
     plt.close(fig)
 
