@@ -54,7 +54,6 @@ GRID = np.linspace(0.0, E_MAX, 401)
 # default, the grid of docs/accuracy.md) adds the expensive points to tier 1.
 
 
-
 def P(**kw):
     p = dict(DEFAULT)
     p.update(kw)
@@ -528,8 +527,9 @@ def make_report(args, factors, load_runs, size_runs, sizes, prep, iso_dir, work,
     now = datetime.datetime.utcnow()
     # Machine and load, from the run metadata.
     metas = []
-    for r in list(load_runs.values()) + list(size_runs.values()):
-        m = r.dir / "meta.json"
+    timing_dirs = [r.dir for r in timing_runs(Path("/nonexistent"), work)]
+    for d in [r.dir for r in list(load_runs.values()) + list(size_runs.values()) + list(full_runs.values())] + timing_dirs:
+        m = d / "meta.json"
         if m.exists():
             metas.append(json.loads(m.read_text()))
     loads = [x for m in metas for x in (m.get("load_start"), m.get("load_end")) if x is not None]
