@@ -77,6 +77,9 @@ int main(int argc, char** argv) {
   } catch (const app::Interrupted& e) {
     std::cerr << "\n" << e.what() << "\n";
     rc = 128 + e.signal;
+  } catch (const app::SceneError& e) {
+    std::cerr << "\nerror: " << e.what() << "\n";
+    rc = 2;
   } catch (const app::ckpt::CheckpointError& e) {
     std::cerr << "\nerror: " << e.what() << "\n";
     rc = 2;

@@ -16,6 +16,7 @@
 #include "files.hpp"
 #include "signals.hpp"
 #include "simulation.hpp"
+#include "stability.hpp"
 #include "state.hpp"
 
 namespace app {
@@ -140,6 +141,7 @@ class Runner {
     sim_.nl.skin = real(sc_.skin);
     sim_.sort_every = sc_.sort_every;
     sim_.dt = real(sc_.dt_fraction) * sim_.contact_time();
+    check_time_step();
     double m = 0;
     auto mass = sim_.p.mass;
     Kokkos::parallel_reduce("dem::total_mass", Kokkos::RangePolicy<dem::ExecSpace>(0, sim_.p.n),
@@ -150,6 +152,40 @@ class Runner {
     Kokkos::parallel_reduce("dem::solid_area", Kokkos::RangePolicy<dem::ExecSpace>(0, sim_.p.n),
                             KOKKOS_LAMBDA(int i, double& acc) { acc += M_PI * rad(i) * rad(i); }, as);
     solid_area_ = as;
+  }
+
+  // The time step against the linear stability limit of the scheme for each contact mode
+  // the scene's stages use, on the stiffest pair (tc = pi / omega_n; the tangential
+  // spring with both disks' rotation has 1/m = 3 (1/m_i + 1/m_j), omega_t =
+  // sqrt(3 kt / kn) omega_n, undamped). Beyond a single contact's limit every run is
+  // unstable: refused. A dense packing's fastest modes are faster (measured in
+  // docs/stability.md: unstable from about 0.5 of the single-contact limit with Gear,
+  // 0.7 with Verlet): a warning from 0.4 (Gear) and 0.6 (Verlet).
+  void check_time_step() {
+    struct Mode { const char* name; double omega_dt, zeta; };
+    const double h = sc_.dt_fraction * M_PI;
+    std::vector<Mode> modes;
+    const bool prepare = sc_.from_state.empty();
+    if (prepare && sc_.shake) modes.push_back({"normal (shaking, undamped)", h, 0});
+    if ((prepare && sc_.compress) || sc_.biaxial) modes.push_back({"normal (damped)", h, sc_.zeta});
+    if (sc_.biaxial && sc_.mu > 0) modes.push_back({"tangential-rotational", h * std::sqrt(3 / sc_.kn_over_kt), 0});
+    const bool gear = sim_.scheme == dem::Integrator::Gear;
+    const double warn = gear ? 0.4 : 0.6;
+    for (const Mode& m : modes) {
+      const double limit = dem::stable_omega_dt(sim_.scheme, m.zeta);
+      const double ratio = m.omega_dt / limit, max_fraction = sc_.dt_fraction / ratio;
+      const std::string what = fmt::format(
+          "[numerics] dt_fraction = {} is {:.2f} of the {} scheme's stability limit for a single contact's {} mode "
+          "(dt_fraction {:.3f})", sc_.dt_fraction, ratio, sc_.integrator, m.name, max_fraction);
+      if (ratio >= 1 && sc_.check_stability) {
+        const auto* node = sc_.raw.at_path("numerics.dt_fraction").node();
+        const std::string line = node ? ":" + std::to_string(node->source().begin.line) : "";
+        throw SceneError(sc_.file + line + ": " + what + ": every run is unstable (check_stability = false runs it anyway)");
+      }
+      if (ratio > warn)
+        log("warning: " + what + "; dense packings are unstable from about " + (gear ? "0.5" : "0.7") +
+            " of it (docs/stability.md)");
+    }
   }
 
   // Both diagonal components stress-controlled at sigma0 (mass and damping of the

@@ -154,11 +154,12 @@ Scene parse_scene(const std::string& text, const std::string& path) {
   rd.number(c, "contact", "kn_over_kt", sc.kn_over_kt, 0, inf, true);
   rd.number(c, "contact", "zeta", sc.zeta, 0, 0.99);
 
-  auto* nm = rd.section(root, "numerics", {"integrator", "dt_fraction", "skin", "sort_every"});
+  auto* nm = rd.section(root, "numerics", {"integrator", "dt_fraction", "skin", "sort_every", "check_stability"});
   rd.string(nm, "numerics", "integrator", sc.integrator, {"gear", "verlet"});
   rd.number(nm, "numerics", "dt_fraction", sc.dt_fraction, 0, 1, true);
   rd.number(nm, "numerics", "skin", sc.skin, 0, 10, true);
   rd.integer(nm, "numerics", "sort_every", sort_every, 0, 1000000);
+  rd.boolean(nm, "numerics", "check_stability", sc.check_stability);
 
   auto* sh = rd.section(root, "shake", {"enabled", "velocity", "time"});
   rd.boolean(sh, "shake", "enabled", sc.shake);

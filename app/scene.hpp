@@ -34,6 +34,7 @@ struct Scene {
   double dt_fraction = 0.1;     // dt = fraction * pi sqrt(m_eff,min / kn)
   double skin = 0.1;            // Verlet skin in <d>
   int sort_every = 20;          // re-sort particles every k-th neighbour rebuild (0: never)
+  bool check_stability = true;  // refuse a dt beyond the single-contact stability limit
 
   // [shake]
   bool shake = true;

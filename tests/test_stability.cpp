@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "helpers.hpp"
+#include "stability.hpp"
 
 using namespace dem;
 using namespace dem::test;
@@ -256,73 +257,14 @@ INSTANTIATE_TEST_SUITE_P(Kappa, StiffnessNumber, ::testing::Values(1e2, 1e3, 1e4
 // (the bond breaks) within 200 steps; the limit measured by bisection on the kernels
 // equals the analytic one within 1 %.
 
-// Growth factor per step of Gear on x'' = -h^2 x (dt = 1): power iteration.
-double gear_growth(double h) {
-  const double c0 = 1.0 / 6, c1 = 5.0 / 6, c3 = 1.0 / 3;
-  double x[4] = {1, 0.3, -0.2, 0.1}, lg = 0;
-  const int n = 20000;
-  for (int k = 0; k < n; ++k) {
-    x[0] += x[1] + x[2] / 2 + x[3] / 6; x[1] += x[2] + x[3] / 2; x[2] += x[3];
-    const double acc = -h * h * x[0], d = acc - x[2];
-    x[0] += c0 / 2 * d; x[1] += c1 / 2 * d; x[2] = acc; x[3] += 3 * c3 * d;
-    const double nrm = std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2] + x[3] * x[3]);
-    for (double& y : x) y /= nrm;
-    lg += std::log(nrm);
-  }
-  return std::exp(lg / n);
-}
+// The Gear limit of its amplification matrix on x'' = -h^2 x (dt = 1), by power
+// iteration and bisection (kernels/stability.cpp).
+double gear_limit_omega_dt() { return stable_omega_dt(Integrator::Gear, 0); }
 
-double gear_limit_omega_dt() {
-  double lo = 0.5, hi = 2.0;
-  for (int it = 0; it < 30; ++it) {
-    const double m = 0.5 * (lo + hi);
-    (gear_growth(m) > 1 + 1e-7 ? hi : lo) = m;
-  }
-  return lo;
-}
-
-// With viscous damping x'' = -h^2 x - 2 zeta h x' (dt = 1), the force evaluated where
-// each scheme evaluates it: Gear at the predicted state, Verlet at the half-step
-// velocity of its kick-drift. Growth factor per step by power iteration.
-double damped_growth(Integrator scheme, double h, double zeta) {
-  const int n = 4000;
-  double lg = 0;
-  if (scheme == Integrator::Gear) {
-    const double c0 = 1.0 / 6, c1 = 5.0 / 6, c3 = 1.0 / 3;
-    double x[4] = {1, 0.3, -0.2, 0.1};
-    for (int k = 0; k < n; ++k) {
-      x[0] += x[1] + x[2] / 2 + x[3] / 6; x[1] += x[2] + x[3] / 2; x[2] += x[3];
-      const double acc = -h * h * x[0] - 2 * zeta * h * x[1], d = acc - x[2];
-      x[0] += c0 / 2 * d; x[1] += c1 / 2 * d; x[2] = acc; x[3] += 3 * c3 * d;
-      const double nrm = std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2] + x[3] * x[3]);
-      if (nrm == 0) return 0;
-      for (double& y : x) y /= nrm;
-      lg += std::log(nrm);
-    }
-  } else {
-    double x = 1, v = 0.3, a = -0.5;
-    for (int k = 0; k < n; ++k) {
-      v += a / 2; x += v; a = -h * h * x - 2 * zeta * h * v; v += a / 2;
-      const double nrm = std::sqrt(x * x + v * v + a * a);
-      if (nrm == 0) return 0;
-      x /= nrm; v /= nrm; a /= nrm;
-      lg += std::log(nrm);
-    }
-  }
-  return std::exp(lg / n);
-}
-
-// The smallest omega dt at which the growth factor exceeds 1 (scan, then bisection).
-double damped_limit(Integrator scheme, double zeta) {
-  double lo = 0.02, hi = 3.0;
-  for (double h = 0.02; h < 3.0; h += 0.02)
-    if (damped_growth(scheme, h, zeta) > 1 + 1e-6) { lo = h - 0.02; hi = h; break; }
-  for (int it = 0; it < 25; ++it) {
-    const double m = 0.5 * (lo + hi);
-    (damped_growth(scheme, m, zeta) > 1 + 1e-6 ? hi : lo) = m;
-  }
-  return lo;
-}
+// With viscous damping the growth factor of each scheme's one-step map and its limit come
+// from dem::linear_growth / dem::stable_omega_dt (kernels/stability.cpp: the same maps
+// on x'' = -h^2 x - 2 zeta h x', the force evaluated where each scheme evaluates it).
+double damped_limit(Integrator scheme, double zeta) { return stable_omega_dt(scheme, zeta); }
 
 struct PairRun {
   double max_amp_first = 0, max_amp_last = 0;  // max |delta - delta_eq| / A0 over the first / last quarter

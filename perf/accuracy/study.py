@@ -153,8 +153,10 @@ def base_scene():
 def load_run(p, iso_dir):
     sc = base_scene()
     sc["contact"]["zeta"] = float(p["zeta"])
+    # check_stability = false: the grid goes past the limits on purpose (the app would refuse
+    # a step beyond a single contact's limit).
     sc["numerics"] = dict(integrator=p["integrator"], dt_fraction=float(p["dt"]), skin=float(p["skin"]),
-                          sort_every=int(p["sort"]))
+                          sort_every=int(p["sort"]), check_stability=False)
     bx = sc["biaxial"]
     bx["inertial_number"] = float(p["I"])
     bx["snapshots"] = []

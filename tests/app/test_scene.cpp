@@ -148,7 +148,7 @@ namespace {
 void expect_blowup_stop(const std::string& integrator) {
   TempDir d;
   const auto f = d.write("unstable.toml", "[sample]\nn = 400\n[numerics]\nintegrator = \"" + integrator +
-                                              "\"\ndt_fraction = 1.0\n");
+                                              "\"\ndt_fraction = 1.0\ncheck_stability = false\n");
   const auto out = d.path / "out";
   int rc = 0;
   const std::string text = app_output(f + " -o " + out.string() + " --no-figures", &rc);
@@ -165,6 +165,36 @@ void expect_blowup_stop(const std::string& integrator) {
 
 TEST(App, UnstableTimeStepStopsWithSnapshot) { expect_blowup_stop("gear"); }
 TEST(App, UnstableTimeStepStopsWithSnapshotVerlet) { expect_blowup_stop("verlet"); }
+
+// The same time step with the default check: refused before anything is written (exit
+// 2, file:line, the key, the limit), since a single contact is already unstable.
+TEST(App, TimeStepBeyondSingleContactLimitRefused) {
+  for (const char* integrator : {"gear", "verlet"}) {
+    TempDir d;
+    const auto f = d.write("unstable.toml", std::string("[sample]\nn = 400\n[numerics]\nintegrator = \"") +
+                                                integrator + "\"\ndt_fraction = 1.0\n");
+    const auto out = d.path / "out";
+    int rc = 0;
+    const std::string text = app_output(f + " -o " + out.string() + " --no-figures", &rc);
+    EXPECT_EQ(rc, 2) << text;
+    EXPECT_NE(text.find("unstable.toml:5: [numerics] dt_fraction = 1"), std::string::npos) << text;
+    EXPECT_NE(text.find("stability limit"), std::string::npos) << text;
+    EXPECT_FALSE(fs::exists(out)) << integrator;
+  }
+}
+
+// Gear at dt_fraction 0.15 with damping: stable for one contact (0.43 of its limit) but
+// beyond the measured limit of dense packings: the run goes ahead with a warning.
+TEST(App, TimeStepNearPackingLimitWarns) {
+  TempDir d;
+  const auto f = d.write("near.toml", "[sample]\nn = 30\n[numerics]\ndt_fraction = 0.15\n[shake]\ntime = 0.5\n"
+                                      "[compress]\nmax_time = 1\n[biaxial]\nenabled = false\n");
+  int rc = -1;
+  const std::string text = app_output(f + " -o " + (d.path / "out").string() + " --no-figures", &rc);
+  EXPECT_EQ(rc, 0) << text;
+  EXPECT_NE(text.find("warning: [numerics] dt_fraction = 0.15 is 0.43 of the gear scheme's stability limit for a "
+                      "single contact's normal (damped) mode"), std::string::npos) << text;
+}
 
 TEST(App, HelpListsOptions) {
   int rc = -1;
