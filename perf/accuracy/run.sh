@@ -7,6 +7,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 for preset in openmp float; do
-  [ -x "build/$preset/app/dem-biaxial" ] || bash scripts/build "$preset"
+  # (the test command builds only the float trajectory tool there: ask for the app)
+  [ -x "build/$preset/app/dem-biaxial" ] || bash scripts/build "$preset" -DDEM_BUILD_APP=ON
 done
 exec /usr/bin/python3 perf/accuracy/study.py "$@"
