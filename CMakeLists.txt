@@ -34,9 +34,7 @@ message(STATUS "dem2d: Kokkos ${Kokkos_VERSION}, devices: ${Kokkos_DEVICES}, rea
 
 add_subdirectory(kernels)
 add_subdirectory(analysis)
-if(DEM_BUILD_APP)
-  add_subdirectory(app)
-endif()
+add_subdirectory(app)  # the app itself only with DEM_BUILD_APP
 if(DEM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

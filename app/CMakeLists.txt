@@ -1,9 +1,18 @@
+# Checkpoints need only the kernels (no toml++, no fmt), so the benchmarks link them in
+# every build, CUDA included.
+add_library(dem_checkpoint STATIC checkpoint_format.cpp checkpoint.cpp files.cpp)
+target_include_directories(dem_checkpoint PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(dem_checkpoint PUBLIC dem_kernels)
+if(NOT DEM_BUILD_APP)
+  return()
+endif()
+
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
-add_library(dem_app STATIC scene.cpp files.cpp state.cpp checkpoint_format.cpp checkpoint.cpp signals.cpp run.cpp)
+add_library(dem_app STATIC scene.cpp state.cpp signals.cpp run.cpp)
 target_include_directories(dem_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(dem_app PUBLIC dem_kernels tomlplusplus::tomlplusplus fmt::fmt)
+target_link_libraries(dem_app PUBLIC dem_checkpoint tomlplusplus::tomlplusplus fmt::fmt)
 add_executable(dem_biaxial main.cpp)
 set_target_properties(dem_biaxial PROPERTIES OUTPUT_NAME dem-biaxial)
 target_compile_definitions(dem_biaxial PRIVATE DEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

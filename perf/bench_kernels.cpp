@@ -1,6 +1,6 @@
 // Kernel and whole-step benchmarks on tiled dense isotropic states (2,500 .. 360,000
 // disks). Counters: particles/s or pairs/s per kernel, particle-steps/s per step.
-// The state folder comes from DEM_BENCH_STATE (perf/run.sh makes it).
+// The sample comes from DEM_BENCH_STATE, a checkpoint (docs/performance.md says how to make it).
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
@@ -14,7 +14,9 @@ namespace {
 
 std::string state_dir() {
   const char* s = std::getenv("DEM_BENCH_STATE");
-  if (!s) throw std::runtime_error("set DEM_BENCH_STATE to a state/iso folder (perf/run.sh does)");
+  if (!s)
+    throw std::runtime_error("set DEM_BENCH_STATE to build/perf-state/checkpoint.bin (dem-biaxial perf/state.toml "
+                             "-o build/perf-state makes it)");
   return s;
 }
 

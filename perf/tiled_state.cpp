@@ -1,15 +1,15 @@
 #include "tiled_state.hpp"
 
-#include "state.hpp"
+#include "checkpoint.hpp"
 
 namespace perf {
 
 using dem::real;
 
-void make_tiled(const std::string& state_dir, int k, dem::Simulation& sim) {
+void make_tiled(const std::string& checkpoint, int k, dem::Simulation& sim) {
   dem::Simulation base;
   app::RunFrame frame;
-  app::read_state(state_dir, base, frame);
+  app::get_simulation(app::read_checkpoint(checkpoint), base, frame);
   const int n0 = base.p.n, n = n0 * k * k;
   auto H = Kokkos::HostSpace();
   auto s0 = Kokkos::create_mirror_view_and_copy(H, base.p.s);

@@ -8,8 +8,10 @@
 
 namespace perf {
 
-// Loads state_dir (a state/<label> folder) and tiles it k x k into sim, biaxial model
-// (friction, cohesion, rotation, damping) and stress control as in loading.
-void make_tiled(const std::string& state_dir, int k, dem::Simulation& sim);
+// Loads a checkpoint of a dense sample (perf/state.toml's run: build/perf-state/
+// checkpoint.bin, the state just after the start of loading) and tiles it k x k into
+// sim, biaxial model (friction, cohesion, rotation, damping) and stress control as in
+// loading.
+void make_tiled(const std::string& checkpoint, int k, dem::Simulation& sim);
 
 }  // namespace perf

@@ -45,7 +45,7 @@ if [ ! -x "$bench" ] || [ ! -x "$app" ]; then
   log "dem-bench or dem-biaxial missing: bash scripts/build openmp"
   bash scripts/build openmp
 fi
-if [ ! -f "$state/particles.csv" ]; then
+if [ ! -f "$state/particles.csv" ] || [ ! -f build/perf-state/checkpoint.bin ]; then
   log "making the benchmark state (perf/state.toml -> build/perf-state, 1-2 min)"
   "$app" perf/state.toml -o build/perf-state --no-figures >"$work/state.log" 2>&1 \
     || { tail -n 20 "$work/state.log" >&2; exit 1; }
@@ -62,7 +62,7 @@ pin() {  # pin <ncpu> cmd...: optional taskset
 run_ours() {  # threads
   local t=$1 f="$work/ours_$1.json"
   log "ours, $t thread(s): BM_BiaxialStep/$K x 3 repetitions"
-  pin "$t" env OMP_PROC_BIND=false OMP_NUM_THREADS="$t" DEM_BENCH_STATE="$state" "$bench" \
+  pin "$t" env OMP_PROC_BIND=false OMP_NUM_THREADS="$t" DEM_BENCH_STATE=build/perf-state/checkpoint.bin "$bench" \
     --benchmark_filter="^BM_BiaxialStep/$K/" --benchmark_repetitions=3 \
     --benchmark_out="$f" --benchmark_out_format=json >"$work/ours_$t.log" 2>&1 && rc=0 || rc=$?
   grep -q particle_steps_per_s "$f" 2>/dev/null \
