@@ -31,6 +31,27 @@ else()
 endif()
 message(STATUS "dem2d: Kokkos ${Kokkos_VERSION}, devices: ${Kokkos_DEVICES}, real = ${DEM_REAL}")
 
+# Host (CPU) builds: code for this machine's CPU by default, and the flags that let the
+# compiler vectorise the pair loop (DEM_SIMD) without changing any result: no
+# floating-point contraction (FMA would round differently), no errno from sqrt (a branch
+# per call otherwise), no trapping floating-point (lets selects be evaluated on every
+# lane). None of these permits reassociation or other value-changing transformations.
+option(DEM_NATIVE "Host builds: compile for this machine's CPU (-march=native)" ON)
+if(NOT DEM_BACKEND STREQUAL "CUDA" AND NOT "CUDA" IN_LIST Kokkos_DEVICES AND NOT "HIP" IN_LIST Kokkos_DEVICES)
+  include(CheckCXXCompilerFlag)
+  set(dem_host_flags -ffp-contract=off -fno-math-errno -fno-trapping-math)
+  if(DEM_NATIVE)
+    list(APPEND dem_host_flags -march=native)
+  endif()
+  foreach(flag IN LISTS dem_host_flags)
+    string(MAKE_C_IDENTIFIER "DEM_HAVE${flag}" var)
+    check_cxx_compiler_flag(${flag} ${var})
+    if(${var})
+      add_compile_options(${flag})
+    endif()
+  endforeach()
+endif()
+
 add_subdirectory(kernels)
 add_subdirectory(analysis)
 if(DEM_BUILD_APP)
