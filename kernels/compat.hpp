@@ -9,6 +9,20 @@
 #define DEM_KMATH Kokkos::Experimental
 #endif
 
+// DEM_SIMD before a loop tells the host compiler that its iterations are independent, so
+// that it may vectorise it (GCC ivdep; clang assume_safety). Nothing in device code.
+// Not OpenMP's simd: GCC turns the loop's struct temporaries into per-lane arrays there
+// and then gives up.
+#if defined(__CUDA_ARCH__) || defined(__HIP_DEVICE_COMPILE__)
+#define DEM_SIMD
+#elif defined(__clang__)
+#define DEM_SIMD _Pragma("clang loop vectorize(assume_safety)")
+#elif defined(__GNUC__)
+#define DEM_SIMD _Pragma("GCC ivdep")
+#else
+#define DEM_SIMD
+#endif
+
 namespace dem {
 
 template <class T> KOKKOS_INLINE_FUNCTION T sqrt(T x) { return DEM_KMATH::sqrt(x); }

@@ -36,33 +36,38 @@ struct PairForce {
 };
 
 // r: sum of radii; meff: reduced mass; ft, cohesive: history at the start of the step.
+// Written without branches (selects only), so that a SIMD loop over pairs can inline
+// it; an open pair (delta < 0 or d = 0) gets the all-zero result.
 template <class M>
-KOKKOS_INLINE_FUNCTION PairForce contact_force(const ContactParams& c, const PairKinematics& k, real rsum,
+KOKKOS_INLINE_FUNCTION PairForce contact_force(const ContactParams& c, const PairKinematics k, real rsum,
                                                real meff, real ft, bool cohesive, real dt) {
   PairForce out;
   const real d = norm(k.l);
   const real delta = rsum - d;
-  if (delta < 0 || d == 0) return out;  // open: any bond is lost, the spring is reset
-  out.touching = true;
-  out.cohesive = M::cohesion && cohesive;
-  const Vec2 n = (real(1) / d) * k.l;
-  out.fel = c.kn * delta;
-  real fn = out.fel;
-  if (M::cohesion && cohesive) fn -= c.f0;
+  const bool touching = !(delta < 0) & !(d == 0);  // open: any bond is lost, the spring is reset
+  const bool bonded = M::cohesion & cohesive;
+  const Vec2 n = (real(1) / (touching ? d : real(1))) * k.l;
+  const real fel = c.kn * delta;
+  real fn = fel;
+  if (M::cohesion) fn = bonded ? fn - c.f0 : fn;
   if (M::damping) fn -= real(2) * c.zeta * sqrt(c.kn * meff) * dot(k.ldot, n);
+  Vec2 f = fn * n;
   if (M::friction) {
     const Vec2 t = perp(n);
     real vt = dot(k.ldot, t);
     if (M::rotation) vt -= k.wr;
-    real f = ft - c.kt * vt * dt;
-    const real limit = c.mu * out.fel;
-    if (f > limit) f = limit;
-    if (f < -limit) f = -limit;
-    out.ft = f;
-    out.f = fn * n + f * t;
-  } else {
-    out.f = fn * n;
+    real fs = ft - c.kt * vt * dt;
+    const real limit = c.mu * fel;
+    fs = fs > limit ? limit : fs;
+    fs = fs < -limit ? -limit : fs;
+    out.ft = touching ? fs : real(0);
+    f = fn * n + fs * t;
   }
+  out.f.x = touching ? f.x : real(0);
+  out.f.y = touching ? f.y : real(0);
+  out.fel = touching ? fel : real(0);
+  out.touching = touching;
+  out.cohesive = touching & bonded;
   return out;
 }
 

@@ -16,6 +16,19 @@ using MemSpace = ExecSpace::memory_space;
 template <class T> using View1 = Kokkos::View<T*, MemSpace>;
 template <class T> using View2 = Kokkos::View<T* [2], MemSpace>;
 
+// Plain-pointer access to a View1 / View2, for loops the host compiler is to vectorise:
+// taken as locals inside a kernel, the data pointers stay in registers.
+template <class T> KOKKOS_INLINE_FUNCTION T* raw(const View1<T>& v) { return v.data(); }
+template <class T> struct Raw2 {
+  T* p;
+  int stride;  // between the two components (LayoutLeft); LayoutRight: 1
+  KOKKOS_INLINE_FUNCTION T& operator()(int i, int d) const {
+    if constexpr (std::is_same<typename View2<T>::array_layout, Kokkos::LayoutRight>::value) return p[2 * i + d];
+    else return p[i + stride * d];
+  }
+};
+template <class T> KOKKOS_INLINE_FUNCTION Raw2<T> raw(const View2<T>& v) { return {v.data(), int(v.stride(1))}; }
+
 struct Vec2 {
   real x = 0, y = 0;
 };
