@@ -1,5 +1,7 @@
 #include "force.hpp"
 
+#include "integrator.hpp"
+
 namespace dem {
 
 namespace {
@@ -24,13 +26,10 @@ constexpr const char* kernel_name(bool f, bool c) {
            : (f ? "dem::force_frictional" : "dem::force_frictionless");
 }
 
-// Pairs per work item: on the host a block of pairs runs as one SIMD loop (the law is
-// branch-free) whose per-pair stress terms are then summed in list order, so that the
-// sums are those of a plain loop over the pairs; on a GPU one pair per thread.
-constexpr int kPairBlock = Kokkos::SpaceAccessibility<Kokkos::HostSpace, MemSpace>::accessible ? 64 : 1;
-
 // Pass 1 over the pairs: contact law, history update, contact stress; fij(k) is the
-// force on pair_j(k).
+// force on pair_j(k). Blocks of kLoopBlock pairs: on the host each block is one SIMD loop
+// (the law is branch-free) whose per-pair stress terms are then summed in list order, so
+// that the sums are those of a plain loop over the pairs.
 template <class M>
 PairSums pair_pass(const ContactParams& c, Particles& p, NeighborList& nl, const Cell& cell, real dt) {
   const Mat2 h = cell.h, hd = cell.hd;
@@ -38,7 +37,7 @@ PairSums pair_pass(const ContactParams& c, Particles& p, NeighborList& nl, const
   auto pi_ = nl.pair_i; auto pj_ = nl.pair_j; auto ft_ = nl.ft; auto coh_ = nl.cohesive;
   auto touching_ = nl.touching; auto fij_ = nl.fij;
   const int np = nl.n_pairs;
-  constexpr int B = kPairBlock;
+  constexpr int B = kLoopBlock;
   PairSums sums;
   Kokkos::parallel_reduce(kernel_name(M::friction, M::cohesion), Kokkos::RangePolicy<ExecSpace>(0, (np + B - 1) / B),
                           KOKKOS_LAMBDA(int blk, PairSums& acc) {
@@ -87,41 +86,45 @@ PairSums pair_pass(const ContactParams& c, Particles& p, NeighborList& nl, const
   return sums;
 }
 
-// Pass 2, per particle: force and torque from the pairs of i as first member (minus)
-// and as second member (transpose list, ascending pair order), handed to
-// finish(i, fx, fy, torque); and the kinetic stress.
-template <class M, class Finish>
-Sum2x2 gather_pass(const char* name, Particles& p, const NeighborList& nl, const Cell& cell, const Finish& finish) {
+// Pass 2, per particle, over blocks of kLoopBlock particles: force and torque from the
+// pairs of i as first member (minus) and as second member (transpose list, ascending
+// pair order), stored in p.force, p.torque; the kinetic stress; then after(i0, ni) on the
+// block (the particle corrector, or nothing).
+template <class M, class After>
+Sum2x2 gather_pass(const char* name, Particles& p, const NeighborList& nl, const Cell& cell, const After& after) {
   const Mat2 h = cell.h;
   auto offs = nl.offsets; auto toffs = nl.t_offsets; auto tp = nl.t_pairs; auto fij = nl.fij; auto ft = nl.ft;
-  auto r = p.radius; auto v = p.v; auto m = p.mass;
+  auto r = p.radius; auto v = p.v; auto m = p.mass; auto force = p.force; auto torque = p.torque;
   constexpr bool with_torque = M::friction && M::rotation;
+  const int n = p.n;
+  constexpr int B = kLoopBlock;
   Sum2x2 kinetic;
-  Kokkos::parallel_reduce(name, Kokkos::RangePolicy<ExecSpace>(0, p.n), KOKKOS_LAMBDA(int i, Sum2x2& acc) {
-    real fx = 0, fy = 0, ftsum = 0;
-    for (int k = offs(i); k < offs(i + 1); ++k) {
-      fx -= fij(k, 0); fy -= fij(k, 1);
-      if (with_torque) ftsum += ft(k);
+  Kokkos::parallel_reduce(name, Kokkos::RangePolicy<ExecSpace>(0, (n + B - 1) / B), KOKKOS_LAMBDA(int blk, Sum2x2& acc) {
+    const int i0 = blk * B, ni = dem::min(B, n - i0);
+    for (int i = i0; i < i0 + ni; ++i) {
+      real fx = 0, fy = 0, ftsum = 0;
+      for (int k = offs(i); k < offs(i + 1); ++k) {
+        fx -= fij(k, 0); fy -= fij(k, 1);
+        if (with_torque) ftsum += ft(k);
+      }
+      for (int q = toffs(i); q < toffs(i + 1); ++q) {
+        const int k = tp(q);
+        fx += fij(k, 0); fy += fij(k, 1);
+        if (with_torque) ftsum += ft(k);
+      }
+      force(i, 0) = fx; force(i, 1) = fy;
+      torque(i) = with_torque ? -r(i) * ftsum : real(0);
+      const Vec2 vr = h * Vec2{v(i, 0), v(i, 1)};
+      acc.m[0] += m(i) * vr.x * vr.x; acc.m[1] += m(i) * vr.x * vr.y;
+      acc.m[2] += m(i) * vr.y * vr.x; acc.m[3] += m(i) * vr.y * vr.y;
     }
-    for (int q = toffs(i); q < toffs(i + 1); ++q) {
-      const int k = tp(q);
-      fx += fij(k, 0); fy += fij(k, 1);
-      if (with_torque) ftsum += ft(k);
-    }
-    const Vec2 vr = h * Vec2{v(i, 0), v(i, 1)};
-    acc.m[0] += m(i) * vr.x * vr.x; acc.m[1] += m(i) * vr.x * vr.y;
-    acc.m[2] += m(i) * vr.y * vr.x; acc.m[3] += m(i) * vr.y * vr.y;
-    finish(i, fx, fy, with_torque ? -r(i) * ftsum : real(0));
+    after.block(i0, ni);
   }, kinetic);
   return kinetic;
 }
 
-struct StoreForce {
-  View2<real> force;
-  View1<real> torque;
-  KOKKOS_INLINE_FUNCTION void operator()(int i, real fx, real fy, real tq) const {
-    force(i, 0) = fx; force(i, 1) = fy; torque(i) = tq;
-  }
+struct NothingAfter {
+  KOKKOS_INLINE_FUNCTION void block(int, int) const {}
 };
 
 ForceResult result(const PairSums& sums, const Sum2x2& kinetic, const Cell& cell) {
@@ -134,39 +137,46 @@ ForceResult result(const PairSums& sums, const Sum2x2& kinetic, const Cell& cell
   return res;
 }
 
-template <class M>
-ForceResult compute(const ContactParams& c, Particles& p, NeighborList& nl, const Cell& cell, real dt) {
+template <class M, class After>
+ForceResult compute(const ContactParams& c, Particles& p, NeighborList& nl, const Cell& cell, real dt,
+                    const After& after) {
   const PairSums sums = pair_pass<M>(c, p, nl, cell, dt);
-  const Sum2x2 kinetic = gather_pass<M>("dem::force_gather", p, nl, cell, StoreForce{p.force, p.torque});
+  const Sum2x2 kinetic = gather_pass<M>("dem::force_gather", p, nl, cell, after);
   return result(sums, kinetic, cell);
 }
 
-template <bool F, bool C, bool R>
-ForceResult dispatch_damping(const ModelFlags& fl, const ContactParams& c, Particles& p, NeighborList& nl,
-                             const Cell& cell, real dt) {
-  return fl.damping ? compute<Model<F, C, R, true>>(c, p, nl, cell, dt)
-                    : compute<Model<F, C, R, false>>(c, p, nl, cell, dt);
+// Calls f(Model<...>{}) with the model of the flags. Without friction nothing produces a
+// torque: the rotation flag changes nothing there.
+template <bool F, bool C, bool R, class Fn>
+ForceResult with_damping(const ModelFlags& fl, Fn&& f) {
+  return fl.damping ? f(Model<F, C, R, true>{}) : f(Model<F, C, R, false>{});
 }
-template <bool F, bool C>
-ForceResult dispatch_rotation(const ModelFlags& fl, const ContactParams& c, Particles& p, NeighborList& nl,
-                              const Cell& cell, real dt) {
-  // Without friction nothing produces a torque: the rotation flag changes nothing here.
-  return (F && fl.rotation) ? dispatch_damping<F, C, true>(fl, c, p, nl, cell, dt)
-                            : dispatch_damping<F, C, false>(fl, c, p, nl, cell, dt);
+template <bool F, bool C, class Fn>
+ForceResult with_rotation(const ModelFlags& fl, Fn&& f) {
+  return (F && fl.rotation) ? with_damping<F, C, true>(fl, f) : with_damping<F, C, false>(fl, f);
 }
-template <bool F>
-ForceResult dispatch_cohesion(const ModelFlags& fl, const ContactParams& c, Particles& p, NeighborList& nl,
-                              const Cell& cell, real dt) {
-  return fl.cohesion ? dispatch_rotation<F, true>(fl, c, p, nl, cell, dt)
-                     : dispatch_rotation<F, false>(fl, c, p, nl, cell, dt);
+template <bool F, class Fn>
+ForceResult with_cohesion(const ModelFlags& fl, Fn&& f) {
+  return fl.cohesion ? with_rotation<F, true>(fl, f) : with_rotation<F, false>(fl, f);
+}
+template <class Fn>
+ForceResult with_model(const ModelFlags& fl, Fn&& f) {
+  return fl.friction ? with_cohesion<true>(fl, f) : with_cohesion<false>(fl, f);
 }
 
 }  // namespace
 
 ForceResult compute_forces(const ModelFlags& fl, const ContactParams& c, Particles& p, NeighborList& nl,
                            const Cell& cell, real dt) {
-  return fl.friction ? dispatch_cohesion<true>(fl, c, p, nl, cell, dt)
-                     : dispatch_cohesion<false>(fl, c, p, nl, cell, dt);
+  return with_model(fl, [&](auto model) {
+    return compute<decltype(model)>(c, p, nl, cell, dt, NothingAfter{});
+  });
+}
+
+ForceResult compute_forces_and_correct(const ModelFlags& fl, const ContactParams& c, Particles& p, NeighborList& nl,
+                                       const Cell& cell, real dt, Integrator scheme, bool rotation) {
+  const ParticleCorrector corr(scheme, p, cell, dt, rotation);
+  return with_model(fl, [&](auto model) { return compute<decltype(model)>(c, p, nl, cell, dt, corr); });
 }
 
 }  // namespace dem

@@ -4,6 +4,7 @@
 #pragma once
 #include "cell.hpp"
 #include "contact_law.hpp"
+#include "integrator.hpp"
 #include "neighbor.hpp"
 
 namespace dem {
@@ -24,5 +25,11 @@ struct ForceResult {
 
 ForceResult compute_forces(const ModelFlags& flags, const ContactParams& c, Particles& p, NeighborList& nl,
                            const Cell& cell, real dt);
+
+// compute_forces, then complete_particles(scheme, p, cell, dt, rotation), the corrector
+// fused into the gather pass (one pass over the particles fewer, same results).
+ForceResult compute_forces_and_correct(const ModelFlags& flags, const ContactParams& c, Particles& p,
+                                       NeighborList& nl, const Cell& cell, real dt, Integrator scheme,
+                                       bool rotation);
 
 }  // namespace dem

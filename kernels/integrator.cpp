@@ -6,56 +6,76 @@ namespace dem {
 
 using Range = Kokkos::RangePolicy<ExecSpace>;
 
+// Both particle passes run over blocks of kLoopBlock particles, each block one loop the
+// host compiler vectorises (DEM_SIMD); per particle the arithmetic is that of a plain
+// loop, so the results are the same.
 real advance_particles(Integrator scheme, Particles& p, real dt, bool rotation, const Mat2& h) {
-  auto s = p.s; auto v = p.v; auto a = p.a; auto b = p.b; auto sr = p.s_ref;
-  auto th = p.theta; auto om = p.omega; auto al = p.alpha; auto al3 = p.alpha3;
+  auto s_ = p.s; auto v_ = p.v; auto a_ = p.a; auto b_ = p.b; auto sr_ = p.s_ref;
+  auto th_ = p.theta; auto om_ = p.omega; auto al_ = p.alpha; auto al3_ = p.alpha3;
   const bool gear = scheme == Integrator::Gear;
+  const int n = p.n;
+  constexpr int B = kLoopBlock;
   real d2max = 0;
-  Kokkos::parallel_reduce(gear ? "dem::gear_predict" : "dem::verlet_kick_drift", Range(0, p.n),
-                          KOKKOS_LAMBDA(int i, real& m) {
+  Kokkos::parallel_reduce(gear ? "dem::gear_predict" : "dem::verlet_kick_drift", Range(0, (n + B - 1) / B),
+                          KOKKOS_LAMBDA(int blk, real& m) {
+    const int i0 = blk * B, ni = dem::min(B, n - i0);
+    const auto s = raw(s_), v = raw(v_), a = raw(a_), b = raw(b_), sr = raw(sr_);
+    real *th = raw(th_), *om = raw(om_), *al = raw(al_), *al3 = raw(al3_);
+    const Mat2 hl = h;
+    const real dtl = dt;
+    real u2[B];
     if (gear) {
-      for (int d = 0; d < 2; ++d) Gear::predict(s(i, d), v(i, d), a(i, d), b(i, d), dt);
-      if (rotation) Gear::predict(th(i), om(i), al(i), al3(i), dt);
-    } else {
-      for (int d = 0; d < 2; ++d) {
-        v(i, d) += dt / 2 * a(i, d);
-        s(i, d) += dt * v(i, d);
+      DEM_SIMD
+      for (int q = 0; q < ni; ++q) {
+        const int i = i0 + q;
+        Gear::predict(s(i, 0), v(i, 0), a(i, 0), b(i, 0), dtl);
+        Gear::predict(s(i, 1), v(i, 1), a(i, 1), b(i, 1), dtl);
+        const Vec2 u = hl * min_image(Vec2{s(i, 0) - sr(i, 0), s(i, 1) - sr(i, 1)});
+        u2[q] = dot(u, u);
       }
       if (rotation) {
-        om(i) += dt / 2 * al(i);
-        th(i) += dt * om(i);
+        DEM_SIMD
+        for (int q = 0; q < ni; ++q) Gear::predict(th[i0 + q], om[i0 + q], al[i0 + q], al3[i0 + q], dtl);
+      }
+    } else {
+      DEM_SIMD
+      for (int q = 0; q < ni; ++q) {
+        const int i = i0 + q;
+        for (int d = 0; d < 2; ++d) {
+          v(i, d) += dtl / 2 * a(i, d);
+          s(i, d) += dtl * v(i, d);
+        }
+        const Vec2 u = hl * min_image(Vec2{s(i, 0) - sr(i, 0), s(i, 1) - sr(i, 1)});
+        u2[q] = dot(u, u);
+      }
+      if (rotation) {
+        DEM_SIMD
+        for (int q = 0; q < ni; ++q) {
+          om[i0 + q] += dtl / 2 * al[i0 + q];
+          th[i0 + q] += dtl * om[i0 + q];
+        }
       }
     }
-    const Vec2 u = h * min_image(Vec2{s(i, 0) - sr(i, 0), s(i, 1) - sr(i, 1)});
-    m = dem::max(m, dot(u, u));
+    for (int q = 0; q < ni; ++q) m = dem::max(m, u2[q]);
   }, Kokkos::Max<real>(d2max));
   return d2max;
 }
 
 void complete_particles(Integrator scheme, Particles& p, const Cell& cell, real dt, bool rotation) {
-  auto s = p.s; auto v = p.v; auto a = p.a; auto b = p.b;
-  auto th = p.theta; auto om = p.omega; auto al = p.alpha; auto al3 = p.alpha3;
-  auto f = p.force; auto tq = p.torque; auto m = p.mass; auto J = p.inertia;
-  const Mat2 hi = cell.h.inverse();
-  if (scheme == Integrator::Gear) {
-    Kokkos::parallel_for("dem::gear_correct", Range(0, p.n), KOKKOS_LAMBDA(int i) {
-      const Vec2 acc = (real(1) / m(i)) * (hi * Vec2{f(i, 0), f(i, 1)});
-      Gear::correct(s(i, 0), v(i, 0), a(i, 0), b(i, 0), acc.x, dt);
-      Gear::correct(s(i, 1), v(i, 1), a(i, 1), b(i, 1), acc.y, dt);
-      if (rotation) Gear::correct(th(i), om(i), al(i), al3(i), tq(i) / J(i), dt);
-    });
-  } else {
-    Kokkos::parallel_for("dem::verlet_kick", Range(0, p.n), KOKKOS_LAMBDA(int i) {
-      const Vec2 acc = (real(1) / m(i)) * (hi * Vec2{f(i, 0), f(i, 1)});
-      a(i, 0) = acc.x; a(i, 1) = acc.y;
-      v(i, 0) += dt / 2 * acc.x; v(i, 1) += dt / 2 * acc.y;
-      if (rotation) {
-        al(i) = tq(i) / J(i);
-        om(i) += dt / 2 * al(i);
-      }
-    });
-  }
+  const ParticleCorrector corr(scheme, p, cell, dt, rotation);
+  const int n = p.n;
+  constexpr int B = kLoopBlock;
+  Kokkos::parallel_for(scheme == Integrator::Gear ? "dem::gear_correct" : "dem::verlet_kick",
+                       Range(0, (n + B - 1) / B), KOKKOS_LAMBDA(int blk) {
+    const int i0 = blk * B;
+    corr.block(i0, dem::min(B, n - i0));
+  });
 }
+
+ParticleCorrector::ParticleCorrector(Integrator scheme, const Particles& p, const Cell& cell, real dt_, bool rotation_)
+    : gear(scheme == Integrator::Gear), rotation(rotation_), dt(dt_), hi(cell.h.inverse()),
+      s(p.s), v(p.v), a(p.a), b(p.b), f(p.force), th(p.theta), om(p.omega), al(p.alpha), al3(p.alpha3),
+      tq(p.torque), m(p.mass), J(p.inertia) {}
 
 void advance_cell(Integrator scheme, Cell& c, real dt) {
   c.apply_rates();
@@ -69,7 +89,6 @@ void advance_cell(Integrator scheme, Cell& c, real dt) {
     }
   }
 }
-
 void complete_cell(Integrator scheme, Cell& c, const Mat2& stress, real dt) {
   const Mat2 acc = c.acceleration(stress);
   for (int k = 0; k < 4; ++k) {

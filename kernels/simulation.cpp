@@ -6,16 +6,17 @@ namespace dem {
 
 using Range = Kokkos::RangePolicy<ExecSpace>;
 
-void Simulation::evaluate_forces(real dt_history, real d2max) {
+void Simulation::evaluate_forces(real dt_history, real d2max, bool correct) {
   if (d2max < 0 ? needs_rebuild(nl, p, cell) : skin_exhausted(nl, cell, d2max))
     build_neighbors(nl, p, cell, sort_every > 0 && nl.builds % sort_every == 0);
-  last = compute_forces(model, contact, p, nl, cell, dt_history);
+  last = correct ? compute_forces_and_correct(model, contact, p, nl, cell, dt_history, scheme, rotates())
+                 : compute_forces(model, contact, p, nl, cell, dt_history);
   bonds_broken += last.broken;
 }
 
 void Simulation::initialize() {
   nl.builds = 0;
-  evaluate_forces(0, -1);
+  evaluate_forces(0, -1, false);
   const Mat2 hi = cell.h.inverse();
   auto a = p.a; auto f = p.force; auto m = p.mass; auto al = p.alpha; auto tq = p.torque; auto J = p.inertia;
   const bool rot = rotates();
@@ -31,8 +32,7 @@ void Simulation::initialize() {
 void Simulation::step() {
   advance_cell(scheme, cell, dt);
   const real d2max = advance_particles(scheme, p, dt, rotates(), cell.h);
-  evaluate_forces(dt, d2max);
-  complete_particles(scheme, p, cell, dt, rotates());
+  evaluate_forces(dt, d2max, true);  // with complete_particles fused into the force gather
   complete_cell(scheme, cell, last.stress(), dt);
   ++steps;
   time += dt;

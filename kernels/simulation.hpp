@@ -36,7 +36,8 @@ class Simulation {
 
  private:
   // d2max: largest squared displacement since the neighbour build (< 0: compute it).
-  void evaluate_forces(real dt_history, real d2max);
+  // correct: also complete_particles (in the same pass as the force gather).
+  void evaluate_forces(real dt_history, real d2max, bool correct);
 };
 
 }  // namespace dem

@@ -16,6 +16,10 @@ using MemSpace = ExecSpace::memory_space;
 template <class T> using View1 = Kokkos::View<T*, MemSpace>;
 template <class T> using View2 = Kokkos::View<T* [2], MemSpace>;
 
+// Work items per kernel iteration for the loops that run as blocks: on the host a block of
+// pairs or particles is one loop the compiler vectorises (DEM_SIMD); on a GPU one each.
+constexpr int kLoopBlock = Kokkos::SpaceAccessibility<Kokkos::HostSpace, MemSpace>::accessible ? 64 : 1;
+
 // Plain-pointer access to a View1 / View2, for loops the host compiler is to vectorise:
 // taken as locals inside a kernel, the data pointers stay in registers.
 template <class T> KOKKOS_INLINE_FUNCTION T* raw(const View1<T>& v) { return v.data(); }
