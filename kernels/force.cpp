@@ -101,23 +101,37 @@ Sum2x2 gather_pass(const char* name, Particles& p, const NeighborList& nl, const
   Sum2x2 kinetic;
   Kokkos::parallel_reduce(name, Kokkos::RangePolicy<ExecSpace>(0, (n + B - 1) / B), KOKKOS_LAMBDA(int blk, Sum2x2& acc) {
     const int i0 = blk * B, ni = dem::min(B, n - i0);
+    const int *of = raw(offs), *tof = raw(toffs), *tpp = raw(tp);
+    const auto fj = raw(fij), vv = raw(v), fo = raw(force);
+    const real *fts = raw(ft), *rr = raw(r), *mm = raw(m);
+    real* tq = raw(torque);
+    const Mat2 hl = h;
     for (int i = i0; i < i0 + ni; ++i) {
       real fx = 0, fy = 0, ftsum = 0;
-      for (int k = offs(i); k < offs(i + 1); ++k) {
-        fx -= fij(k, 0); fy -= fij(k, 1);
-        if (with_torque) ftsum += ft(k);
+      for (int k = of[i]; k < of[i + 1]; ++k) {
+        fx -= fj(k, 0); fy -= fj(k, 1);
+        if (with_torque) ftsum += fts[k];
       }
-      for (int q = toffs(i); q < toffs(i + 1); ++q) {
-        const int k = tp(q);
-        fx += fij(k, 0); fy += fij(k, 1);
-        if (with_torque) ftsum += ft(k);
+      for (int q = tof[i]; q < tof[i + 1]; ++q) {
+        const int k = tpp[q];
+        fx += fj(k, 0); fy += fj(k, 1);
+        if (with_torque) ftsum += fts[k];
       }
-      force(i, 0) = fx; force(i, 1) = fy;
-      torque(i) = with_torque ? -r(i) * ftsum : real(0);
-      const Vec2 vr = h * Vec2{v(i, 0), v(i, 1)};
-      acc.m[0] += m(i) * vr.x * vr.x; acc.m[1] += m(i) * vr.x * vr.y;
-      acc.m[2] += m(i) * vr.y * vr.x; acc.m[3] += m(i) * vr.y * vr.y;
+      fo(i, 0) = fx; fo(i, 1) = fy;
+      tq[i] = with_torque ? -rr[i] * ftsum : real(0);
     }
+    // Kinetic stress terms as one SIMD loop, summed in particle order.
+    real k0[B], k1[B], k2[B], k3[B];
+    DEM_SIMD
+    for (int q = 0; q < ni; ++q) {
+      const int i = i0 + q;
+      const Vec2 vr = hl * Vec2{vv(i, 0), vv(i, 1)};
+      k0[q] = mm[i] * vr.x * vr.x; k1[q] = mm[i] * vr.x * vr.y;
+      k2[q] = mm[i] * vr.y * vr.x; k3[q] = mm[i] * vr.y * vr.y;
+    }
+    real a0 = acc.m[0], a1 = acc.m[1], a2 = acc.m[2], a3 = acc.m[3];
+    for (int q = 0; q < ni; ++q) { a0 += k0[q]; a1 += k1[q]; a2 += k2[q]; a3 += k3[q]; }
+    acc.m[0] = a0; acc.m[1] = a1; acc.m[2] = a2; acc.m[3] = a3;
     after.block(i0, ni);
   }, kinetic);
   return kinetic;
