@@ -1,0 +1,32 @@
+#!/usr/bin/env python3
+"""Interleaved A/B timing of two dem-bench binaries on a shared machine.
+
+Usage (from the repository root): python3 perf/ab.py THREADS REPS FILTER [BIN_A [BIN_B]]
+  BIN_A defaults to build/baseline/dem-bench (copy the reference build there),
+  BIN_B to build/openmp/perf/dem-bench; MIN_TIME (environment) sets --benchmark_min_time.
+Each repetition runs both binaries once, the order swapped every repetition; prints
+the median real time of each benchmark for A and B and the speed ratio A/B, with every
+run and the 1-minute load average over the measurement.
+"""
+import json, os, subprocess, sys, statistics, time
+threads, reps, filt = sys.argv[1], int(sys.argv[2]), sys.argv[3]
+A = sys.argv[4] if len(sys.argv) > 4 else "build/baseline/dem-bench"
+B = sys.argv[5] if len(sys.argv) > 5 else "build/openmp/perf/dem-bench"
+min_time = os.environ.get("MIN_TIME", "0.5")
+env = dict(os.environ, OMP_NUM_THREADS=threads, OMP_PROC_BIND="false", OMP_WAIT_POLICY="passive",
+           DEM_BENCH_STATE="build/perf-state/state/iso")
+res = {A: {}, B: {}}
+load = [os.getloadavg()[0]]
+t0 = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())
+for r in range(reps):
+    for exe in ((A, B) if r % 2 == 0 else (B, A)):
+        out = subprocess.run([exe, "--benchmark_filter=" + filt, "--benchmark_format=json",
+                              "--benchmark_min_time=" + min_time], env=env, capture_output=True, text=True, check=True).stdout
+        for b in json.loads(out)["benchmarks"]:
+            res[exe].setdefault(b["name"], []).append(b["real_time"] * {"ms": 1, "us": 1e-3, "ns": 1e-6}[b["time_unit"]])
+    load.append(os.getloadavg()[0])
+print(f"{t0}, threads {threads}, {reps} interleaved reps, min_time {min_time}, load avg (1 min) {min(load):.2f}-{max(load):.2f}")
+print(f"{'benchmark':45s} {'A median ms':>12s} {'B median ms':>12s} {'A/B':>6s}   A runs / B runs")
+for name in res[A]:
+    a, b = statistics.median(res[A][name]), statistics.median(res[B][name])
+    print(f"{name:45s} {a:12.4f} {b:12.4f} {a/b:6.3f}   {' '.join(f'{x:.3f}' for x in res[A][name])} / {' '.join(f'{x:.3f}' for x in res[B][name])}")
