@@ -4,6 +4,9 @@
 Usage (from the repository root): python3 perf/ab.py THREADS REPS FILTER [BIN_A [BIN_B]]
   BIN_A defaults to build/baseline/dem-bench (copy the reference build there),
   BIN_B to build/openmp/perf/dem-bench; MIN_TIME (environment) sets --benchmark_min_time.
+  The sample is DEM_BENCH_STATE (default build/perf-state/state/iso); DEM_BENCH_STATE_A /
+  DEM_BENCH_STATE_B override it per binary (a dem-bench that reads a checkpoint against
+  one that reads a state folder).
 Each repetition runs both binaries once, the order swapped every repetition; prints
 the median real time of each benchmark for A and B and the speed ratio A/B, with every
 run and the 1-minute load average over the measurement.
@@ -13,15 +16,16 @@ threads, reps, filt = sys.argv[1], int(sys.argv[2]), sys.argv[3]
 A = sys.argv[4] if len(sys.argv) > 4 else "build/baseline/dem-bench"
 B = sys.argv[5] if len(sys.argv) > 5 else "build/openmp/perf/dem-bench"
 min_time = os.environ.get("MIN_TIME", "0.5")
-env = dict(os.environ, OMP_NUM_THREADS=threads, OMP_PROC_BIND="false", OMP_WAIT_POLICY="passive",
-           DEM_BENCH_STATE="build/perf-state/state/iso")
+env = dict(os.environ, OMP_NUM_THREADS=threads, OMP_PROC_BIND="false", OMP_WAIT_POLICY="passive")
+state = os.environ.get("DEM_BENCH_STATE", "build/perf-state/state/iso")
+states = {A: os.environ.get("DEM_BENCH_STATE_A", state), B: os.environ.get("DEM_BENCH_STATE_B", state)}
 res = {A: {}, B: {}}
 load = [os.getloadavg()[0]]
 t0 = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())
 for r in range(reps):
     for exe in ((A, B) if r % 2 == 0 else (B, A)):
         out = subprocess.run([exe, "--benchmark_filter=" + filt, "--benchmark_format=json",
-                              "--benchmark_min_time=" + min_time], env=env, capture_output=True, text=True, check=True).stdout
+                              "--benchmark_min_time=" + min_time], env=dict(env, DEM_BENCH_STATE=states[exe]), capture_output=True, text=True, check=True).stdout
         for b in json.loads(out)["benchmarks"]:
             res[exe].setdefault(b["name"], []).append(b["real_time"] * {"ms": 1, "us": 1e-3, "ns": 1e-6}[b["time_unit"]])
     load.append(os.getloadavg()[0])
