@@ -1,5 +1,7 @@
 #include "force.hpp"
 
+#include "integrator.hpp"
+
 namespace dem {
 
 namespace {
@@ -24,63 +26,122 @@ constexpr const char* kernel_name(bool f, bool c) {
            : (f ? "dem::force_frictional" : "dem::force_frictionless");
 }
 
+// Pass 1 over the pairs: contact law, history update, contact stress; fij(k) is the
+// force on pair_j(k). Blocks of kLoopBlock pairs: on the host each block is one SIMD loop
+// (the law is branch-free) whose per-pair stress terms are then summed in list order, so
+// that the sums are those of a plain loop over the pairs.
 template <class M>
-ForceResult compute(const ContactParams& c, Particles& p, NeighborList& nl, const Cell& cell, real dt) {
+PairSums pair_pass(const ContactParams& c, Particles& p, NeighborList& nl, const Cell& cell, real dt) {
   const Mat2 h = cell.h, hd = cell.hd;
-  auto s = p.s; auto v = p.v; auto r = p.radius; auto m = p.mass; auto omega = p.omega;
-  auto pi = nl.pair_i; auto pj = nl.pair_j; auto ft = nl.ft; auto coh = nl.cohesive;
-  auto touching = nl.touching; auto fij = nl.fij;
-
+  auto s_ = p.s; auto v_ = p.v; auto r_ = p.radius; auto m_ = p.mass; auto omega_ = p.omega;
+  auto pi_ = nl.pair_i; auto pj_ = nl.pair_j; auto ft_ = nl.ft; auto coh_ = nl.cohesive;
+  auto touching_ = nl.touching; auto fij_ = nl.fij;
+  const int np = nl.n_pairs;
+  constexpr int B = kLoopBlock;
   PairSums sums;
-  Kokkos::parallel_reduce(kernel_name(M::friction, M::cohesion), Kokkos::RangePolicy<ExecSpace>(0, nl.n_pairs),
-                          KOKKOS_LAMBDA(int k, PairSums& acc) {
-    const int i = pi(k), j = pj(k);
-    const Vec2 ds = min_image(Vec2{s(j, 0) - s(i, 0), s(j, 1) - s(i, 1)});
-    PairKinematics kin;
-    kin.l = h * ds;
-    kin.ldot = hd * ds + h * Vec2{v(j, 0) - v(i, 0), v(j, 1) - v(i, 1)};
-    kin.wr = M::rotation ? omega(i) * r(i) + omega(j) * r(j) : real(0);
-    const real meff = m(i) * m(j) / (m(i) + m(j));
-    const PairForce f = contact_force<M>(c, kin, r(i) + r(j), meff, M::friction ? ft(k) : real(0),
-                                         M::cohesion && coh(k) != 0, dt);
-    if (M::cohesion && coh(k) != 0 && !f.cohesive) acc.broken += 1;
-    if (M::cohesion) coh(k) = f.cohesive ? 1 : 0;
-    if (M::friction) ft(k) = f.ft;
-    touching(k) = f.touching ? 1 : 0;
-    fij(k, 0) = f.f.x; fij(k, 1) = f.f.y;
-    if (f.touching) {
-      acc.st[0] += f.f.x * kin.l.x; acc.st[1] += f.f.x * kin.l.y;
-      acc.st[2] += f.f.y * kin.l.x; acc.st[3] += f.f.y * kin.l.y;
-      acc.contacts += 1;
-      acc.cohesive += f.cohesive ? 1 : 0;
-      acc.fn += f.fel;
+  Kokkos::parallel_reduce(kernel_name(M::friction, M::cohesion), Kokkos::RangePolicy<ExecSpace>(0, (np + B - 1) / B),
+                          KOKKOS_LAMBDA(int blk, PairSums& acc) {
+    const int k0 = blk * B, nk = dem::min(B, np - k0);
+    real st0[B], st1[B], st2[B], st3[B], fel[B];
+    int flags[B];  // bit 0: touching, 1: cohesive, 2: bond broken
+    const auto s = raw(s_), v = raw(v_), fij = raw(fij_);
+    const real *r = raw(r_), *m = raw(m_), *omega = raw(omega_);
+    const int *pi = raw(pi_), *pj = raw(pj_);
+    real* ft = raw(ft_);
+    int *coh = raw(coh_), *touching = raw(touching_);
+    // Everything the loop reads as locals (pointers, parameters), so that the compiler
+    // sees loop invariants and vectorises.
+    const ContactParams cp = c;
+    const Mat2 hl = h, hdl = hd;
+    const real dtl = dt;
+    DEM_SIMD
+    for (int q = 0; q < nk; ++q) {
+      const int k = k0 + q;
+      const int i = pi[k], j = pj[k];
+      const Vec2 ds = min_image(Vec2{s(j, 0) - s(i, 0), s(j, 1) - s(i, 1)});
+      PairKinematics kin;
+      kin.l = hl * ds;
+      kin.ldot = hdl * ds + hl * Vec2{v(j, 0) - v(i, 0), v(j, 1) - v(i, 1)};
+      kin.wr = M::rotation ? omega[i] * r[i] + omega[j] * r[j] : real(0);
+      const real meff = M::damping ? m[i] * m[j] / (m[i] + m[j]) : real(0);
+      const bool was_cohesive = M::cohesion & (coh[k] != 0);
+      const PairForce f = contact_force<M>(cp, kin, r[i] + r[j], meff, M::friction ? ft[k] : real(0),
+                                           was_cohesive, dtl);
+      if (M::cohesion) coh[k] = int(f.cohesive);
+      if (M::friction) ft[k] = f.ft;
+      touching[k] = int(f.touching);
+      fij(k, 0) = f.f.x; fij(k, 1) = f.f.y;
+      // f is zero for an open pair: its terms add nothing.
+      st0[q] = f.f.x * kin.l.x; st1[q] = f.f.x * kin.l.y;
+      st2[q] = f.f.y * kin.l.x; st3[q] = f.f.y * kin.l.y;
+      fel[q] = f.fel;
+      flags[q] = int(f.touching) | int(f.cohesive) << 1 | int(was_cohesive & !f.cohesive) << 2;
+    }
+    for (int q = 0; q < nk; ++q) {
+      acc.st[0] += st0[q]; acc.st[1] += st1[q]; acc.st[2] += st2[q]; acc.st[3] += st3[q];
+      acc.fn += fel[q];
+      acc.contacts += flags[q] & 1; acc.cohesive += (flags[q] >> 1) & 1; acc.broken += (flags[q] >> 2) & 1;
     }
   }, sums);
+  return sums;
+}
 
-  auto offs = nl.offsets; auto toffs = nl.t_offsets; auto tp = nl.t_pairs;
-  auto force = p.force; auto torque = p.torque;
+// Pass 2, per particle, over blocks of kLoopBlock particles: force and torque from the
+// pairs of i as first member (minus) and as second member (transpose list, ascending
+// pair order), stored in p.force, p.torque; the kinetic stress; then after(i0, ni) on the
+// block (the particle corrector, or nothing).
+template <class M, class After>
+Sum2x2 gather_pass(const char* name, Particles& p, const NeighborList& nl, const Cell& cell, const After& after) {
+  const Mat2 h = cell.h;
+  auto offs = nl.offsets; auto toffs = nl.t_offsets; auto tp = nl.t_pairs; auto fij = nl.fij; auto ft = nl.ft;
+  auto r = p.radius; auto v = p.v; auto m = p.mass; auto force = p.force; auto torque = p.torque;
   constexpr bool with_torque = M::friction && M::rotation;
+  const int n = p.n;
+  constexpr int B = kLoopBlock;
   Sum2x2 kinetic;
-  Kokkos::parallel_reduce("dem::force_gather", Kokkos::RangePolicy<ExecSpace>(0, p.n),
-                          KOKKOS_LAMBDA(int i, Sum2x2& acc) {
-    real fx = 0, fy = 0, ftsum = 0;
-    for (int k = offs(i); k < offs(i + 1); ++k) {
-      fx -= fij(k, 0); fy -= fij(k, 1);
-      if (with_torque) ftsum += ft(k);
+  Kokkos::parallel_reduce(name, Kokkos::RangePolicy<ExecSpace>(0, (n + B - 1) / B), KOKKOS_LAMBDA(int blk, Sum2x2& acc) {
+    const int i0 = blk * B, ni = dem::min(B, n - i0);
+    const int *of = raw(offs), *tof = raw(toffs), *tpp = raw(tp);
+    const auto fj = raw(fij), vv = raw(v), fo = raw(force);
+    const real *fts = raw(ft), *rr = raw(r), *mm = raw(m);
+    real* tq = raw(torque);
+    const Mat2 hl = h;
+    for (int i = i0; i < i0 + ni; ++i) {
+      real fx = 0, fy = 0, ftsum = 0;
+      for (int k = of[i]; k < of[i + 1]; ++k) {
+        fx -= fj(k, 0); fy -= fj(k, 1);
+        if (with_torque) ftsum += fts[k];
+      }
+      for (int q = tof[i]; q < tof[i + 1]; ++q) {
+        const int k = tpp[q];
+        fx += fj(k, 0); fy += fj(k, 1);
+        if (with_torque) ftsum += fts[k];
+      }
+      fo(i, 0) = fx; fo(i, 1) = fy;
+      tq[i] = with_torque ? -rr[i] * ftsum : real(0);
     }
-    for (int q = toffs(i); q < toffs(i + 1); ++q) {
-      const int k = tp(q);
-      fx += fij(k, 0); fy += fij(k, 1);
-      if (with_torque) ftsum += ft(k);
+    // Kinetic stress terms as one SIMD loop, summed in particle order.
+    real k0[B], k1[B], k2[B], k3[B];
+    DEM_SIMD
+    for (int q = 0; q < ni; ++q) {
+      const int i = i0 + q;
+      const Vec2 vr = hl * Vec2{vv(i, 0), vv(i, 1)};
+      k0[q] = mm[i] * vr.x * vr.x; k1[q] = mm[i] * vr.x * vr.y;
+      k2[q] = mm[i] * vr.y * vr.x; k3[q] = mm[i] * vr.y * vr.y;
     }
-    force(i, 0) = fx; force(i, 1) = fy;
-    if (with_torque) torque(i) = -r(i) * ftsum;
-    const Vec2 vr = h * Vec2{v(i, 0), v(i, 1)};
-    acc.m[0] += m(i) * vr.x * vr.x; acc.m[1] += m(i) * vr.x * vr.y;
-    acc.m[2] += m(i) * vr.y * vr.x; acc.m[3] += m(i) * vr.y * vr.y;
+    real a0 = acc.m[0], a1 = acc.m[1], a2 = acc.m[2], a3 = acc.m[3];
+    for (int q = 0; q < ni; ++q) { a0 += k0[q]; a1 += k1[q]; a2 += k2[q]; a3 += k3[q]; }
+    acc.m[0] = a0; acc.m[1] = a1; acc.m[2] = a2; acc.m[3] = a3;
+    after.block(i0, ni);
   }, kinetic);
-  if (!with_torque) Kokkos::deep_copy(torque, real(0));
+  return kinetic;
+}
 
+struct NothingAfter {
+  KOKKOS_INLINE_FUNCTION void block(int, int) const {}
+};
+
+ForceResult result(const PairSums& sums, const Sum2x2& kinetic, const Cell& cell) {
   const real ia = real(1) / cell.area();
   ForceResult res;
   res.stress_contact = {sums.st[0] * ia, sums.st[1] * ia, sums.st[2] * ia, sums.st[3] * ia};
@@ -90,32 +151,46 @@ ForceResult compute(const ContactParams& c, Particles& p, NeighborList& nl, cons
   return res;
 }
 
-template <bool F, bool C, bool R>
-ForceResult dispatch_damping(const ModelFlags& fl, const ContactParams& c, Particles& p, NeighborList& nl,
-                             const Cell& cell, real dt) {
-  return fl.damping ? compute<Model<F, C, R, true>>(c, p, nl, cell, dt)
-                    : compute<Model<F, C, R, false>>(c, p, nl, cell, dt);
+template <class M, class After>
+ForceResult compute(const ContactParams& c, Particles& p, NeighborList& nl, const Cell& cell, real dt,
+                    const After& after) {
+  const PairSums sums = pair_pass<M>(c, p, nl, cell, dt);
+  const Sum2x2 kinetic = gather_pass<M>("dem::force_gather", p, nl, cell, after);
+  return result(sums, kinetic, cell);
 }
-template <bool F, bool C>
-ForceResult dispatch_rotation(const ModelFlags& fl, const ContactParams& c, Particles& p, NeighborList& nl,
-                              const Cell& cell, real dt) {
-  // Without friction nothing produces a torque: the rotation flag changes nothing here.
-  return (F && fl.rotation) ? dispatch_damping<F, C, true>(fl, c, p, nl, cell, dt)
-                            : dispatch_damping<F, C, false>(fl, c, p, nl, cell, dt);
+
+// Calls f(Model<...>{}) with the model of the flags. Without friction nothing produces a
+// torque: the rotation flag changes nothing there.
+template <bool F, bool C, bool R, class Fn>
+ForceResult with_damping(const ModelFlags& fl, Fn&& f) {
+  return fl.damping ? f(Model<F, C, R, true>{}) : f(Model<F, C, R, false>{});
 }
-template <bool F>
-ForceResult dispatch_cohesion(const ModelFlags& fl, const ContactParams& c, Particles& p, NeighborList& nl,
-                              const Cell& cell, real dt) {
-  return fl.cohesion ? dispatch_rotation<F, true>(fl, c, p, nl, cell, dt)
-                     : dispatch_rotation<F, false>(fl, c, p, nl, cell, dt);
+template <bool F, bool C, class Fn>
+ForceResult with_rotation(const ModelFlags& fl, Fn&& f) {
+  return (F && fl.rotation) ? with_damping<F, C, true>(fl, f) : with_damping<F, C, false>(fl, f);
+}
+template <bool F, class Fn>
+ForceResult with_cohesion(const ModelFlags& fl, Fn&& f) {
+  return fl.cohesion ? with_rotation<F, true>(fl, f) : with_rotation<F, false>(fl, f);
+}
+template <class Fn>
+ForceResult with_model(const ModelFlags& fl, Fn&& f) {
+  return fl.friction ? with_cohesion<true>(fl, f) : with_cohesion<false>(fl, f);
 }
 
 }  // namespace
 
 ForceResult compute_forces(const ModelFlags& fl, const ContactParams& c, Particles& p, NeighborList& nl,
                            const Cell& cell, real dt) {
-  return fl.friction ? dispatch_cohesion<true>(fl, c, p, nl, cell, dt)
-                     : dispatch_cohesion<false>(fl, c, p, nl, cell, dt);
+  return with_model(fl, [&](auto model) {
+    return compute<decltype(model)>(c, p, nl, cell, dt, NothingAfter{});
+  });
+}
+
+ForceResult compute_forces_and_correct(const ModelFlags& fl, const ContactParams& c, Particles& p, NeighborList& nl,
+                                       const Cell& cell, real dt, Integrator scheme, bool rotation) {
+  const ParticleCorrector corr(scheme, p, cell, dt, rotation);
+  return with_model(fl, [&](auto model) { return compute<decltype(model)>(c, p, nl, cell, dt, corr); });
 }
 
 }  // namespace dem
