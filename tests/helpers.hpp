@@ -194,6 +194,24 @@ inline std::set<GidPair> list_pairs(const NeighborList& nl, const Particles& p, 
   return out;
 }
 
+// Reference neighbour pairs by O(N^2) search over images -2..2: every pair (gid a < b)
+// with |h (s_b + image - s_a)| < r_a + r_b + skin. Independent of binning.
+inline std::set<GidPair> brute_force_pairs(const Snapshot& sn, const Mat2& h, double skin) {
+  std::set<GidPair> out;
+  const int n = int(sn.radius.size());
+  for (int a = 0; a < n; ++a)
+    for (int b = a + 1; b < n; ++b) {
+      const double rc = sn.radius[a] + sn.radius[b] + skin;
+      for (int ix = -2; ix <= 2; ++ix)
+        for (int iy = -2; iy <= 2; ++iy) {
+          const Vec2 l = h * (sn.s[b] + vec(ix, iy) - sn.s[a]);
+          if (dot(l, l) < rc * rc) out.insert({a, b});
+        }
+    }
+  return out;
+}
+
+
 // Per-pair history of the pair of gids (a, b) in the current list: the tangential
 // scalar, flags, and the force on b from a (re-oriented if the list stores (b, a)).
 struct PairState {

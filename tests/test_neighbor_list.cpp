@@ -20,22 +20,6 @@ using namespace dem::test;
 
 namespace {
 
-std::set<GidPair> brute_force_pairs(const Snapshot& sn, const Mat2& h, double skin) {
-  std::set<GidPair> out;
-  const int n = int(sn.radius.size());
-  for (int a = 0; a < n; ++a)
-    for (int b = a + 1; b < n; ++b) {
-      const double rc = sn.radius[a] + sn.radius[b] + skin;
-      for (int ix = -2; ix <= 2; ++ix)
-        for (int iy = -2; iy <= 2; ++iy) {
-          const Vec2 ds = sn.s[b] + vec(ix, iy) - sn.s[a];
-          const Vec2 l = h * ds;
-          if (dot(l, l) < rc * rc) out.insert({a, b});
-        }
-    }
-  return out;
-}
-
 // Structural checks: each pair once with i < j, CSR offsets consistent with pair_i, the
 // transpose lists exactly the pairs of each second member, sorted.
 void check_structure(const NeighborList& nl, int n) {

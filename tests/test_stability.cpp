@@ -386,7 +386,7 @@ INSTANTIATE_TEST_SUITE_P(
 // ---------------------------------------------------------------------------------
 // 3. Size ratio r_max / r_min up to 10: neighbour list against brute force.
 // ---------------------------------------------------------------------------------
-// Same reference as tests/test_neighbor_list.cpp: all pairs with
+// Reference: brute_force_pairs (tests/helpers.hpp), all pairs with
 // |r_j + h (a, b) - r_i| < r_i + r_j + skin over images a, b in -2..2, as sets of gid
 // pairs. Random (overlapping) disks at packing fraction 0.8, in square, sheared,
 // generally deformed and narrow (3 bins across) cells. With ratio 10 the bins are sized
@@ -396,20 +396,6 @@ INSTANTIATE_TEST_SUITE_P(
 // equals the reference exactly (no pair missing, none extra, none twice); every
 // particle's bin is the one its reduced position falls in; each bin is at least one
 // cutoff wide along both perpendicular widths (or the direction has a single bin).
-std::set<GidPair> brute_force_pairs(const Snapshot& sn, const Mat2& h, double skin) {
-  std::set<GidPair> out;
-  const int n = int(sn.radius.size());
-  for (int a = 0; a < n; ++a)
-    for (int b = a + 1; b < n; ++b) {
-      const double rc = sn.radius[a] + sn.radius[b] + skin;
-      for (int ix = -2; ix <= 2; ++ix)
-        for (int iy = -2; iy <= 2; ++iy) {
-          const Vec2 l = h * (sn.s[b] + vec(ix, iy) - sn.s[a]);
-          if (dot(l, l) < rc * rc) out.insert({a, b});
-        }
-    }
-  return out;
-}
 
 struct RatioCase {
   const char* name;
