@@ -23,6 +23,13 @@
 #define DEM_SIMD
 #endif
 
+// DEM_PREFETCH(p): ask the host cache to fetch the line of p (no effect on results).
+#if defined(__CUDA_ARCH__) || defined(__HIP_DEVICE_COMPILE__) || !(defined(__GNUC__) || defined(__clang__))
+#define DEM_PREFETCH(p)
+#else
+#define DEM_PREFETCH(p) __builtin_prefetch(p)
+#endif
+
 namespace dem {
 
 template <class T> KOKKOS_INLINE_FUNCTION T sqrt(T x) { return DEM_KMATH::sqrt(x); }

@@ -30,18 +30,32 @@ constexpr const char* kernel_name(bool f, bool c) {
 // force on pair_j(k). Blocks of kLoopBlock pairs: on the host each block is one SIMD loop
 // (the law is branch-free) whose per-pair stress terms are then summed in list order, so
 // that the sums are those of a plain loop over the pairs.
+// See NeighborList::ahead.
+int lookahead(const NeighborList& nl, int n) {
+  int d = 0;
+  auto pi = nl.pair_i; auto pj = nl.pair_j;
+  Kokkos::parallel_reduce("dem::pair_lookahead", Kokkos::RangePolicy<ExecSpace>(0, nl.n_pairs),
+                          KOKKOS_LAMBDA(int k, int& m) {
+    const int dj = pj(k) - pi(k);
+    if (dj <= n / 2) m = dem::max(m, dj);
+  }, Kokkos::Max<int>(d));
+  return d;
+}
+
 template <class M>
 PairSums pair_pass(const ContactParams& c, Particles& p, NeighborList& nl, const Cell& cell, real dt) {
   const Mat2 h = cell.h, hd = cell.hd;
   auto s_ = p.s; auto v_ = p.v; auto r_ = p.radius; auto m_ = p.mass; auto omega_ = p.omega;
   auto pi_ = nl.pair_i; auto pj_ = nl.pair_j; auto ft_ = nl.ft; auto coh_ = nl.cohesive;
   auto touching_ = nl.touching; auto fij_ = nl.fij;
-  const int np = nl.n_pairs;
+  const int np = nl.n_pairs, n = p.n;
+  if (nl.ahead < 0) nl.ahead = lookahead(nl, n);
+  const int ahead = nl.ahead;
   constexpr int B = kLoopBlock;
   PairSums sums;
   Kokkos::parallel_reduce(kernel_name(M::friction, M::cohesion), Kokkos::RangePolicy<ExecSpace>(0, (np + B - 1) / B),
                           KOKKOS_LAMBDA(int blk, PairSums& acc) {
-    const int k0 = blk * B, nk = dem::min(B, np - k0);
+    const int k0 = blk * B, nk = dem::min(B, np - k0), p_n = n;
     real st0[B], st1[B], st2[B], st3[B], fel[B];
     int flags[B];  // bit 0: touching, 1: cohesive, 2: bond broken
     const auto s = raw(s_), v = raw(v_), fij = raw(fij_);
@@ -54,6 +68,13 @@ PairSums pair_pass(const ContactParams& c, Particles& p, NeighborList& nl, const
     const ContactParams cp = c;
     const Mat2 hl = h, hdl = hd;
     const real dtl = dt;
+    // The second members run up to `ahead` past the first ones, in an order the hardware
+    // prefetcher does not follow: fetch the particles the next blocks will meet.
+    if (B > 1) {
+      const int lo = pi[k0] + ahead, hi = dem::min(p_n - 1, pi[k0 + nk - 1] + ahead);
+      for (int a = lo; a <= hi; a += 4) { DEM_PREFETCH(&s(a, 0)); DEM_PREFETCH(&v(a, 0)); }
+      for (int a = lo; a <= hi; a += 8) { DEM_PREFETCH(r + a); DEM_PREFETCH(m + a); DEM_PREFETCH(omega + a); }
+    }
     DEM_SIMD
     for (int q = 0; q < nk; ++q) {
       const int k = k0 + q;

@@ -24,6 +24,10 @@ struct NeighborList {
   real r_max = 0;
   Bins bins;
   int builds = 0;
+  // Largest j - i over the pairs that do not wrap around the index range: how far ahead
+  // of the first members the pair pass meets second members (for prefetching; < 0: not
+  // known yet).
+  int ahead = -1;
 };
 
 // (Re)builds the list. With sort, particles are first reordered by bin (locality);

@@ -8,8 +8,9 @@ Usage (from the repository root): python3 perf/ab.py THREADS REPS FILTER [BIN_A 
   DEM_BENCH_STATE_B override it per binary (a dem-bench that reads a checkpoint against
   one that reads a state folder).
 Each repetition runs both binaries once, the order swapped every repetition; prints
-the median real time of each benchmark for A and B and the speed ratio A/B, with every
-run and the 1-minute load average over the measurement.
+the median real time of each benchmark for A and B and the speed ratio A/B, the ratio of
+the fastest runs, the median of the per-repetition ratios, every run and the 1-minute
+load average over the measurement.
 """
 import json, os, subprocess, sys, statistics, time
 threads, reps, filt = sys.argv[1], int(sys.argv[2]), sys.argv[3]
@@ -30,7 +31,12 @@ for r in range(reps):
             res[exe].setdefault(b["name"], []).append(b["real_time"] * {"ms": 1, "us": 1e-3, "ns": 1e-6}[b["time_unit"]])
     load.append(os.getloadavg()[0])
 print(f"{t0}, threads {threads}, {reps} interleaved reps, min_time {min_time}, load avg (1 min) {min(load):.2f}-{max(load):.2f}")
-print(f"{'benchmark':45s} {'A median ms':>12s} {'B median ms':>12s} {'A/B':>6s}   A runs / B runs")
+# The machine's noise comes in episodes of seconds (other tenants): besides the medians,
+# the fastest run of each (the quiet-machine figure) and the median of the ratios of the
+# two runs of each repetition (adjacent in time, so they share an episode).
+print(f"{'benchmark':45s} {'A median ms':>12s} {'B median ms':>12s} {'A/B':>6s} {'min A/B':>8s} {'paired':>7s}   A runs / B runs")
 for name in res[A]:
-    a, b = statistics.median(res[A][name]), statistics.median(res[B][name])
-    print(f"{name:45s} {a:12.4f} {b:12.4f} {a/b:6.3f}   {' '.join(f'{x:.3f}' for x in res[A][name])} / {' '.join(f'{x:.3f}' for x in res[B][name])}")
+    ra, rb = res[A][name], res[B][name]
+    a, b = statistics.median(ra), statistics.median(rb)
+    paired = statistics.median(x / y for x, y in zip(ra, rb))
+    print(f"{name:45s} {a:12.4f} {b:12.4f} {a/b:6.3f} {min(ra)/min(rb):8.3f} {paired:7.3f}   {' '.join(f'{x:.3f}' for x in ra)} / {' '.join(f'{x:.3f}' for x in rb)}")
