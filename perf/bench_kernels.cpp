@@ -3,6 +3,7 @@
 // The sample comes from DEM_BENCH_STATE, a checkpoint (docs/performance.md says how to make it).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <map>
 #include <memory>
@@ -116,11 +117,13 @@ BENCHMARK(BM_EnergyReduction)->Apply(sizes);
 void BM_BiaxialStep(benchmark::State& st) {
   auto& sim = system(int(st.range(0)));
   const long steps = 20;
+  const int builds0 = sim.nl.builds;
   for (auto _ : st) {
     sim.run(steps);
     Kokkos::fence();
   }
   st.counters["particles"] = sim.p.n;
+  st.counters["steps_per_build"] = double(steps * st.iterations()) / std::max(1, sim.nl.builds - builds0);
   st.counters["particle_steps_per_s"] =
       benchmark::Counter(double(sim.p.n) * steps * st.iterations(), benchmark::Counter::kIsRate);
 }
