@@ -17,6 +17,11 @@ void Simulation::evaluate_forces(real dt_history, real d2max, bool correct) {
 void Simulation::initialize() {
   nl.builds = 0;
   evaluate_forces(0, -1, false);
+  // The kernels of a model without friction (cohesion) leave the springs (bond flags) as
+  // they were: cleared here, a later stage with friction (cohesion) starts from none
+  // rather than from values frozen since an earlier stage.
+  if (!model.friction) Kokkos::deep_copy(nl.ft, real(0));
+  if (!model.cohesion) Kokkos::deep_copy(nl.cohesive, 0);
   const Mat2 hi = cell.h.inverse();
   auto a = p.a; auto f = p.force; auto m = p.mass; auto al = p.alpha; auto tq = p.torque; auto J = p.inertia;
   const bool rot = rotates();

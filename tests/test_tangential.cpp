@@ -186,6 +186,42 @@ TEST(Tangential, SpinLoadsSpringAndTorques) {
 // The same physical pair stored as (gid0, gid1) and as (gid1, gid0): identical forces
 // and torques on each particle and the same tangential scalar, with translation,
 // rotation and a moving contact direction.
+// A stage without friction (cohesion) must not hand the springs (bonds) of an earlier
+// stage to a later frictional (cohesive) one: initialize() clears them.
+TEST(Tangential, StageWithoutFrictionOrCohesionClearsHistory) {
+  std::vector<Disk> d(2);
+  d[0] = {5.0, 5.0, 0.5, 0, -0.05};
+  d[1] = {5.99, 5.0, 0.5, 0, 0.05};  // pressed (overlap 0.01), sliding past each other
+  Simulation sim = make_sim({10, 0, 0, 10}, d);
+  sim.contact.mu = 0.5; sim.contact.f0 = 1; sim.contact.zeta = 0;
+  sim.model = {true, true, false, false};
+  sim.dt = 1e-3;
+  sim.initialize();
+  ASSERT_EQ(sim.make_contacts_cohesive(), 1);
+  sim.run(20);
+  const PairState loaded = pair_state(sim.nl, sim.p, 0, 1);
+  ASSERT_TRUE(loaded.found);
+  EXPECT_NE(loaded.ft, 0.0);
+  EXPECT_EQ(loaded.cohesive, 1);
+
+  sim.model = {false, false, false, false};
+  sim.initialize();
+  sim.run(5);
+  const PairState cleared = pair_state(sim.nl, sim.p, 0, 1);
+  EXPECT_EQ(cleared.ft, 0.0);
+  EXPECT_EQ(cleared.cohesive, 0);
+
+  // Back to friction and cohesion: the spring restarts from zero (one step of slip
+  // loads it by at most kt |slip|) and the bond does not revive.
+  sim.model = {true, true, false, false};
+  sim.initialize();
+  sim.run(1);
+  const PairState restarted = pair_state(sim.nl, sim.p, 0, 1);
+  EXPECT_EQ(restarted.cohesive, 0);
+  EXPECT_LE(std::abs(restarted.ft), sim.contact.kt * 0.1 * 1e-3 * 1.01);
+  EXPECT_LT(std::abs(restarted.ft), std::abs(loaded.ft) / 5);
+}
+
 TEST(Tangential, SpringInvariantUnderPairOrder) {
   const double delta = 0.012, dt = 1e-3;
   PairSetup a = pressed_pair(2.5, delta, 0.07, vec(10, 10), 0.5, 0.4, false);
