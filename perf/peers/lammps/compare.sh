@@ -71,8 +71,7 @@ run_ours() {  # threads round
     --benchmark_out="$f" --benchmark_out_format=json >"$work/ours_$t.log" 2>&1 && rc=0 || rc=$?
   grep -q particle_steps_per_s "$f" 2>/dev/null \
     || { tail -n 20 "$work/ours_$t.log" >&2; log "no BM_BiaxialStep/$K result (exit $rc)"; exit 1; }
-  # dem-bench's cached Simulations outlive Kokkos::finalize and abort at exit; the
-  # results are complete by then, so a failing exit after them is only reported.
+  # A failing exit after complete results (the JSON is written as it goes) is reported only.
   [ "$rc" -eq 0 ] || log "dem-bench exited with $rc after writing its results (see $work/ours_$t.log)"
 }
 run_lammps() {  # ranks round
