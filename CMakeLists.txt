@@ -53,6 +53,14 @@ if(NOT DEM_BACKEND STREQUAL "CUDA" AND NOT "CUDA" IN_LIST Kokkos_DEVICES AND NOT
   endforeach()
 endif()
 
+# Sources that include no Kokkos header (and may include ones nvcc cannot parse, such as
+# toml++'s): under Kokkos' nvcc_wrapper (CUDA builds) the host compiler alone compiles them.
+function(dem_host_only)
+  if(CMAKE_CXX_COMPILER MATCHES "nvcc_wrapper")
+    set_source_files_properties(${ARGN} PROPERTIES COMPILE_OPTIONS --host-only)
+  endif()
+endfunction()
+
 add_subdirectory(kernels)
 add_subdirectory(analysis)
 add_subdirectory(app)  # the app itself only with DEM_BUILD_APP

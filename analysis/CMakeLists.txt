@@ -33,3 +33,7 @@ target_link_libraries(dem_analysis PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_
 add_executable(dem_analyze main.cpp)
 set_target_properties(dem_analyze PROPERTIES OUTPUT_NAME dem-analyze)
 target_link_libraries(dem_analyze PRIVATE dem_analysis CLI11::CLI11)
+
+# No Kokkos here: a CUDA build compiles all of it with the host compiler.
+get_target_property(dem_analysis_sources dem_analysis SOURCES)
+dem_host_only(${dem_analysis_sources} main.cpp)

@@ -18,6 +18,7 @@
 #include "simulation.hpp"
 #include "stability.hpp"
 #include "state.hpp"
+#include "summary.hpp"
 
 namespace app {
 
@@ -27,6 +28,22 @@ using dem::real;
 using Clock = std::chrono::steady_clock;
 
 namespace {
+
+// Free functions, not members: nvcc allows no device lambda in a private member function.
+double total_mass(const dem::Particles& p) {
+  double m = 0;
+  auto mass = p.mass;
+  Kokkos::parallel_reduce("dem::total_mass", Kokkos::RangePolicy<dem::ExecSpace>(0, p.n),
+                          KOKKOS_LAMBDA(int i, double& acc) { acc += mass(i); }, m);
+  return m;
+}
+double solid_area(const dem::Particles& p) {
+  double a = 0;
+  auto rad = p.radius;
+  Kokkos::parallel_reduce("dem::solid_area", Kokkos::RangePolicy<dem::ExecSpace>(0, p.n),
+                          KOKKOS_LAMBDA(int i, double& acc) { acc += M_PI * rad(i) * rad(i); }, a);
+  return a;
+}
 
 struct Row {
   std::string stage;
@@ -142,16 +159,8 @@ class Runner {
     sim_.sort_every = sc_.sort_every;
     sim_.dt = real(sc_.dt_fraction) * sim_.contact_time();
     check_time_step();
-    double m = 0;
-    auto mass = sim_.p.mass;
-    Kokkos::parallel_reduce("dem::total_mass", Kokkos::RangePolicy<dem::ExecSpace>(0, sim_.p.n),
-                            KOKKOS_LAMBDA(int i, double& acc) { acc += mass(i); }, m);
-    total_mass_ = m;
-    double as = 0;
-    auto rad = sim_.p.radius;
-    Kokkos::parallel_reduce("dem::solid_area", Kokkos::RangePolicy<dem::ExecSpace>(0, sim_.p.n),
-                            KOKKOS_LAMBDA(int i, double& acc) { acc += M_PI * rad(i) * rad(i); }, as);
-    solid_area_ = as;
+    total_mass_ = total_mass(sim_.p);
+    solid_area_ = solid_area(sim_.p);
   }
 
   // The time step against the linear stability limit of the scheme for each contact mode
@@ -178,8 +187,8 @@ class Runner {
           "[numerics] dt_fraction = {} is {:.2f} of the {} scheme's stability limit for a single contact's {} mode "
           "(dt_fraction {:.3f})", sc_.dt_fraction, ratio, sc_.integrator, m.name, max_fraction);
       if (ratio >= 1 && sc_.check_stability) {
-        const auto* node = sc_.raw.at_path("numerics.dt_fraction").node();
-        const std::string line = node ? ":" + std::to_string(node->source().begin.line) : "";
+        const int at = sc_.line_of("numerics.dt_fraction");
+        const std::string line = at ? ":" + std::to_string(at) : "";
         throw SceneError(sc_.file + line + ": " + what + ": every run is unstable (check_stability = false runs it anyway)");
       }
       if (ratio > warn)
@@ -574,10 +583,9 @@ class Runner {
   void finish() {
     if (tty_) std::fprintf(stderr, "\r\033[K");
     const double wall = wall_seconds();
-    toml::table sum;
-    sum.insert("particles", sim_.p.n);
-    sum.insert("iso", toml::table{{"e", iso_.e}, {"z", iso_.z}, {"z_no_rattlers", iso_.z_nr},
-                                  {"s11", iso_.s11}, {"s22", iso_.s22}});
+    SummaryFields sum{{"particles", int64_t(sim_.p.n)},
+                      {"iso.e", iso_.e}, {"iso.z", iso_.z}, {"iso.z_no_rattlers", iso_.z_nr},
+                      {"iso.s11", iso_.s11}, {"iso.s22", iso_.s22}};
     // Residual: mean q over the last quarter of the strain range.
     std::vector<const Row*> bx;
     for (const auto& r : rows_) if (r.stage == "biaxial") bx.push_back(&r);
@@ -596,26 +604,22 @@ class Runner {
           if (std::abs(r->eps11 - bx[a]->eps11) <= 0.0025) { qs_w += r->q; ++nw; }
         if (qs_w / nw - qres <= 0.1 * (peak_q_ - qres)) { onset = bx[a]->eps11; break; }
       }
-      sum.insert("peak", toml::table{{"eps11", peak_eps_}, {"q_over_s0", peak_q_}});
-      sum.insert("residual", toml::table{{"q_over_s0", qres}, {"onset_eps11", onset}});
       const Row& f = *bx.back();
-      sum.insert("final", toml::table{{"eps11", f.eps11}, {"eps22", f.eps22}, {"epsv", f.epsv}, {"e", f.e},
-                                      {"z", f.z}, {"z_no_rattlers", f.z_nr}, {"q_over_s0", f.q},
-                                      {"n_cohesive", f.cohesive}, {"n_broken", f.broken}});
-      sum.insert("control", toml::table{{"lateral_stress_error_max", lateral_err_max_}});
+      sum.insert(sum.end(), {{"peak.eps11", peak_eps_}, {"peak.q_over_s0", peak_q_},
+                             {"residual.q_over_s0", qres}, {"residual.onset_eps11", onset},
+                             {"final.eps11", f.eps11}, {"final.eps22", f.eps22}, {"final.epsv", f.epsv},
+                             {"final.e", f.e}, {"final.z", f.z}, {"final.z_no_rattlers", f.z_nr},
+                             {"final.q_over_s0", f.q}, {"final.n_cohesive", int64_t(f.cohesive)},
+                             {"final.n_broken", int64_t(f.broken)},
+                             {"control.lateral_stress_error_max", lateral_err_max_}});
     }
-    sum.insert("wall_seconds", wall);
-    sum.insert("steps", int64_t(sim_.steps));
-    sum.insert("dt", double(sim_.dt));
-    sum.insert("particle_steps_per_second", wall > 0 ? double(sim_.steps) * sim_.p.n / wall : 0.0);
-    sum.insert("backend", std::string(dem::ExecSpace::name()));
-    sum.insert("threads", dem::ExecSpace().concurrency());
-    sum.insert("real", sizeof(real) == 8 ? "double" : "float");
-    sum.insert("scene", sc_.raw);
-    sum.insert("scene_file", sc_.file);
-    std::ostringstream os;
-    os << toml::json_formatter(sum) << "\n";
-    write_atomic(opt_.outdir + "/summary.json", os.str());
+    sum.insert(sum.end(), {{"wall_seconds", wall}, {"steps", int64_t(sim_.steps)}, {"dt", double(sim_.dt)},
+                           {"particle_steps_per_second", wall > 0 ? double(sim_.steps) * sim_.p.n / wall : 0.0},
+                           {"backend", std::string(dem::ExecSpace::name())},
+                           {"threads", int64_t(dem::ExecSpace().concurrency())},
+                           {"real", std::string(sizeof(real) == 8 ? "double" : "float")},
+                           {"scene_file", sc_.file}});
+    write_atomic(opt_.outdir + "/summary.json", summary_json(sum, sc_));
     log(fmt::format("done: {} steps, {:.1f} s wall, {:.3g} particle-steps/s; results in {}", sim_.steps, wall,
                     double(sim_.steps) * sim_.p.n / wall, opt_.outdir));
     if (opt_.figures && !opt_.figure_script.empty()) {

@@ -1,5 +1,7 @@
 #include "scene.hpp"
 
+#include "scene_doc.hpp"
+
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -128,15 +130,17 @@ Scene parse_scene(const std::string& text, const std::string& path) {
   Scene sc;
   sc.file = path;
   sc.text = text;
+  auto doc = std::make_shared<SceneDoc>();
   try {
-    sc.raw = toml::parse(text, path);
+    doc->table = toml::parse(text, path);
   } catch (const toml::parse_error& e) {
     std::ostringstream os;
     os << path << ":" << e.source().begin.line << ": syntax error: " << e.description();
     throw SceneError(os.str());
   }
   Reader rd(path);
-  const toml::table& root = sc.raw;
+  sc.doc = doc;
+  const toml::table& root = doc->table;
   const std::set<std::string> sections{"sample", "contact", "numerics", "shake", "compress", "biaxial", "start", "output"};
   for (auto&& [k, v] : root)
     if (!sections.count(std::string(k.str()))) rd.fail(&v, std::string(k.str()), "unknown section or key");
@@ -208,6 +212,11 @@ Scene parse_scene(const std::string& text, const std::string& path) {
     }
   }
   return sc;
+}
+
+int Scene::line_of(const std::string& dotted_key) const {
+  const toml::node* node = doc ? doc->table.at_path(dotted_key).node() : nullptr;
+  return node ? int(node->source().begin.line) : 0;
 }
 
 }  // namespace app

@@ -1,11 +1,10 @@
 // A biaxial scene: every parameter of the protocol, read from TOML and validated.
 // All quantities are in the reduced units of SPEC.md (<d> = sigma0 = rho = 1).
 #pragma once
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <toml++/toml.h>
 
 namespace app {
 
@@ -13,10 +12,16 @@ struct SceneError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The parsed file, opaque here (scene_doc.hpp has it) so that the files including this
+// header need no toml++: a CUDA build compiles those with nvcc, which cannot read toml++.
+struct SceneDoc;
+
 struct Scene {
   std::string file;
   std::string text;  // the file as read (kept in checkpoints)
-  toml::table raw;   // the parsed file, echoed into summary.json
+  std::shared_ptr<const SceneDoc> doc;  // echoed into summary.json
+  // Line of a key ("numerics.dt_fraction") in the file, 0 if it is not there.
+  int line_of(const std::string& dotted_key) const;
 
   // [sample]
   int n = 2500;

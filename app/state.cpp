@@ -9,9 +9,9 @@
 #include <unordered_map>
 
 #include <fmt/format.h>
-#include <toml++/toml.h>
 
 #include "files.hpp"
+#include "state_meta.hpp"
 
 namespace app {
 
@@ -20,19 +20,8 @@ using dem::real;
 
 namespace {
 
-toml::array mat(const Mat2& m) { return toml::array{m.xx, m.xy, m.yx, m.yy}; }
-
-Mat2 read_mat(const toml::table& t, const char* key, const std::string& file) {
-  const toml::array* a = t[key].as_array();
-  if (!a || a->size() != 4) throw std::runtime_error(file + ": " + key + ": expected 4 numbers");
-  double v[4];
-  for (int k = 0; k < 4; ++k) {
-    auto x = (*a)[size_t(k)].value<double>();
-    if (!x) throw std::runtime_error(file + ": " + key + ": expected numbers");
-    v[k] = *x;
-  }
-  return {real(v[0]), real(v[1]), real(v[2]), real(v[3])};
-}
+Mat4 mat4(const Mat2& m) { return {double(m.xx), double(m.xy), double(m.yx), double(m.yy)}; }
+Mat2 mat2(const Mat4& m) { return {real(m[0]), real(m[1]), real(m[2]), real(m[3])}; }
 
 std::vector<std::vector<double>> read_csv(const std::string& path, const std::string& header) {
   std::ifstream in(path);
@@ -118,15 +107,13 @@ void write_state(const std::string& dir, const std::string& label, const dem::Si
     ++ncontacts;
   }
 
-  toml::table meta{{"format", "dem2d-state"}, {"version", 1}, {"label", label}, {"stage", frame.stage},
-                   {"step", int64_t(sim.steps)}, {"time", double(sim.time)}, {"n", p.n},
-                   {"contacts", ncontacts}, {"bonds_broken", int64_t(sim.bonds_broken)},
-                   {"h", mat(h)}, {"hd", mat(sim.cell.hd)}, {"hdd", mat(sim.cell.hdd)},
-                   {"hddd", mat(sim.cell.hddd)}, {"h_ref", mat(frame.h_ref)},
-                   {"stress", mat(sim.last.stress())}, {"kn", double(sim.contact.kn)},
-                   {"kt", double(sim.contact.kt)}, {"mu", double(sim.contact.mu)}, {"f0", double(sim.contact.f0)}};
-  std::ostringstream ms;
-  ms << meta << "\n";
+  StateMeta meta;
+  meta.label = label; meta.stage = frame.stage; meta.step = sim.steps; meta.time = double(sim.time);
+  meta.n = p.n; meta.contacts = ncontacts; meta.bonds_broken = sim.bonds_broken;
+  meta.h = mat4(h); meta.hd = mat4(sim.cell.hd); meta.hdd = mat4(sim.cell.hdd); meta.hddd = mat4(sim.cell.hddd);
+  meta.h_ref = mat4(frame.h_ref); meta.stress = mat4(sim.last.stress());
+  meta.kn = double(sim.contact.kn); meta.kt = double(sim.contact.kt);
+  meta.mu = double(sim.contact.mu); meta.f0 = double(sim.contact.f0);
 
   const std::string final_dir = dir + "/" + label;
   const std::string tmp = dir + "/." + label + ".tmp";
@@ -134,21 +121,13 @@ void write_state(const std::string& dir, const std::string& label, const dem::Si
   std::filesystem::create_directories(tmp);
   write_atomic(tmp + "/particles.csv", out);
   write_atomic(tmp + "/contacts.csv", con);
-  write_atomic(tmp + "/meta.toml", ms.str());
+  write_atomic(tmp + "/meta.toml", format_meta(meta));
   replace_dir(tmp, final_dir);
 }
 
 void read_state(const std::string& dir, dem::Simulation& sim, RunFrame& frame) {
-  const std::string mfile = dir + "/meta.toml";
-  toml::table meta;
-  try {
-    meta = toml::parse_file(mfile);
-  } catch (const std::exception& e) {
-    throw std::runtime_error(mfile + ": cannot read state: " + e.what());
-  }
-  if (meta["format"].value_or(std::string()) != "dem2d-state" || meta["version"].value_or(0) != 1)
-    throw std::runtime_error(mfile + ": not a dem2d state, version 1");
-  const int n = meta["n"].value_or(0);
+  const StateMeta meta = read_meta(dir + "/meta.toml");
+  const int n = meta.n;
   auto rows = read_csv(dir + "/particles.csv", kParticleHeader);
   if (int(rows.size()) != n) throw std::runtime_error(dir + "/particles.csv: expected " + std::to_string(n) + " particles");
   auto cons = read_csv(dir + "/contacts.csv", kContactHeader);
@@ -177,13 +156,12 @@ void read_state(const std::string& dir, dem::Simulation& sim, RunFrame& frame) {
   Kokkos::deep_copy(p.alpha, al); Kokkos::deep_copy(p.alpha3, al3); Kokkos::deep_copy(p.radius, r);
   Kokkos::deep_copy(p.gid, gid);
   dem::set_disk_masses(p, 1);
-  sim.cell.h = read_mat(meta, "h", mfile); sim.cell.hd = read_mat(meta, "hd", mfile);
-  sim.cell.hdd = read_mat(meta, "hdd", mfile); sim.cell.hddd = read_mat(meta, "hddd", mfile);
-  frame.h_ref = read_mat(meta, "h_ref", mfile);
-  frame.stage = meta["stage"].value_or(std::string());
-  sim.steps = meta["step"].value_or(int64_t(0));
-  sim.time = real(meta["time"].value_or(0.0));
-  sim.bonds_broken = meta["bonds_broken"].value_or(int64_t(0));
+  sim.cell.h = mat2(meta.h); sim.cell.hd = mat2(meta.hd); sim.cell.hdd = mat2(meta.hdd);
+  sim.cell.hddd = mat2(meta.hddd); frame.h_ref = mat2(meta.h_ref);
+  frame.stage = meta.stage;
+  sim.steps = meta.step;
+  sim.time = real(meta.time);
+  sim.bonds_broken = meta.bonds_broken;
 
   // Pair history by global ids, restored into the freshly built list.
   std::unordered_map<long, std::pair<double, int>> hist;

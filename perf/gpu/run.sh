@@ -4,7 +4,9 @@
 # then prints particle-steps per second of the whole biaxial step at about 1e5, 1e6 and
 # 4e6 disks (the 2,500-disk dense state tiled 6x6, 20x20, 40x40).
 #   KOKKOS_SRC=/path/to/kokkos [CUDA_ARCH=HOPPER90] bash perf/gpu/run.sh
-# Not yet run on a GPU (none was lent when it was written): treat its first run as its test.
+# Then runs the app's quick scene on both backends (the two runs agree statistically, not
+# bit for bit: summation orders differ). Not yet run on a GPU (none was lent when it was
+# written): treat its first run as its test.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 : "${KOKKOS_SRC:?set KOKKOS_SRC to a Kokkos 4.x source tree}"
@@ -14,7 +16,7 @@ bash scripts/build openmp                       # reference build and the benchm
 cmake -S . -B build/cuda -G Ninja -DCMAKE_BUILD_TYPE=Release -DDEM_KOKKOS_SOURCE="$KOKKOS_SRC" \
   -DDEM_BACKEND=CUDA -DKokkos_ARCH_${arch}=ON -DCMAKE_CXX_COMPILER="$KOKKOS_SRC/bin/nvcc_wrapper" \
   >build/cuda.configure.log 2>&1 || { tail -n 40 build/cuda.configure.log; exit 1; }
-cmake --build build/cuda -j "$(nproc)" --target dem_trajectory dem_bench >build/cuda.build.log 2>&1 \
+cmake --build build/cuda -j "$(nproc)" --target dem_trajectory dem_bench dem_biaxial >build/cuda.build.log 2>&1 \
   || { tail -n 40 build/cuda.build.log; exit 1; }
 
 echo "== CUDA against OpenMP: seeded 400-disk trajectory, 2000 steps"
@@ -28,3 +30,11 @@ state=build/perf-state/checkpoint.bin  # written by the OpenMP app, read by the 
 echo "== whole biaxial step on the GPU"
 DEM_BENCH_LARGE=1 DEM_BENCH_STATE=$state build/cuda/perf/dem-bench --benchmark_filter='^BM_BiaxialStep/(6|20|40)/' \
   --benchmark_min_time=2
+
+echo "== the app on the GPU: the quick scene (2,500 disks), against the OpenMP run"
+for b in openmp cuda; do
+  timeout 240 build/$b/app/dem-biaxial scenes/quick.toml -o build/$b/quick-gpu-check --no-figures >build/$b/quick-gpu-check.log 2>&1 \
+    || { tail -n 20 build/$b/quick-gpu-check.log; echo "quick scene failed on $b"; exit 1; }
+  python3 -c 'import json,sys; s=json.load(open(sys.argv[1])); print(sys.argv[2], "iso e", s["iso"]["e"], "peak q/s0", s["peak"]["q_over_s0"], "final e", s["final"]["e"], "wall s", s["wall_seconds"])' \
+    build/$b/quick-gpu-check/summary.json "$b"
+done
