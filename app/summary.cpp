@@ -8,7 +8,8 @@ namespace app {
 
 std::string summary_json(const SummaryFields& fields, const Scene& scene) {
   toml::table sum;
-  for (const auto& [path, value] : fields) {
+  for (const auto& field : fields) {
+    const std::string& path = field.first;  // not a structured binding: clang 14 cannot capture one
     toml::table* t = &sum;
     size_t a = 0;
     for (size_t dot; (dot = path.find('.', a)) != std::string::npos; a = dot + 1) {
@@ -16,7 +17,7 @@ std::string summary_json(const SummaryFields& fields, const Scene& scene) {
       if (!t->contains(key)) t->insert(key, toml::table{});
       t = (*t)[key].as_table();
     }
-    std::visit([&](const auto& v) { t->insert_or_assign(path.substr(a), v); }, value);
+    std::visit([&](const auto& v) { t->insert_or_assign(path.substr(a), v); }, field.second);
   }
   if (scene.doc) sum.insert("scene", scene.doc->table);
   std::ostringstream os;
