@@ -26,10 +26,6 @@ constexpr const char* kernel_name(bool f, bool c) {
            : (f ? "dem::force_frictional" : "dem::force_frictionless");
 }
 
-// Pass 1 over the pairs: contact law, history update, contact stress; fij(k) is the
-// force on pair_j(k). Blocks of kLoopBlock pairs: on the host each block is one SIMD loop
-// (the law is branch-free) whose per-pair stress terms are then summed in list order, so
-// that the sums are those of a plain loop over the pairs.
 // See NeighborList::ahead.
 int lookahead(const NeighborList& nl, int n) {
   int d = 0;
@@ -42,6 +38,10 @@ int lookahead(const NeighborList& nl, int n) {
   return d;
 }
 
+// Pass 1 over the pairs: contact law, history update, contact stress; fij(k) is the
+// force on pair_j(k). Blocks of kLoopBlock pairs: on the host each block is one SIMD loop
+// (the law is branch-free) whose per-pair stress terms are then summed in list order, so
+// that the sums are those of a plain loop over the pairs.
 template <class M>
 PairSums pair_pass(const ContactParams& c, Particles& p, NeighborList& nl, const Cell& cell, real dt) {
   const Mat2 h = cell.h, hd = cell.hd;

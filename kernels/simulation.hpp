@@ -23,9 +23,8 @@ class Simulation {
   ForceResult last;     // from the latest force evaluation
 
   // Builds the neighbour list and evaluates forces so that accelerations are
-  // consistent with the state before the first step (call it whenever the model, the
-  // contact parameters or dt change). Clears the tangential springs if the model has no
-  // friction and the bonds if it has no cohesion.
+  // consistent with the state before the first step. Clears the tangential springs if
+  // the model has no friction and the bonds if it has no cohesion.
   void initialize();
   void step();
   void run(long n) { for (long k = 0; k < n; ++k) step(); }
