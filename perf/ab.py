@@ -17,7 +17,9 @@ threads, reps, filt = sys.argv[1], int(sys.argv[2]), sys.argv[3]
 A = sys.argv[4] if len(sys.argv) > 4 else "build/baseline/dem-bench"
 B = sys.argv[5] if len(sys.argv) > 5 else "build/openmp/perf/dem-bench"
 min_time = os.environ.get("MIN_TIME", "0.5")
-env = dict(os.environ, OMP_NUM_THREADS=threads, OMP_PROC_BIND="false", OMP_WAIT_POLICY="passive")
+# OpenMP's default wait policy (threads spin between the step's kernels): "passive"
+# doubles the step time at 2,500 disks on 2 threads.
+env = dict(os.environ, OMP_NUM_THREADS=threads, OMP_PROC_BIND="false")
 state = os.environ.get("DEM_BENCH_STATE", "build/perf-state/state/iso")
 states = {A: os.environ.get("DEM_BENCH_STATE_A", state), B: os.environ.get("DEM_BENCH_STATE_B", state)}
 res = {A: {}, B: {}}
