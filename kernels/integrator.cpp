@@ -30,8 +30,7 @@ real advance_particles(Integrator scheme, Particles& p, real dt, bool rotation, 
         const int i = i0 + q;
         Gear::predict(s(i, 0), v(i, 0), a(i, 0), b(i, 0), dtl);
         Gear::predict(s(i, 1), v(i, 1), a(i, 1), b(i, 1), dtl);
-        const Vec2 u = hl * min_image(Vec2{s(i, 0) - sr(i, 0), s(i, 1) - sr(i, 1)});
-        u2[q] = dot(u, u);
+        u2[q] = displacement2(hl, Vec2{s(i, 0), s(i, 1)}, Vec2{sr(i, 0), sr(i, 1)});
       }
       if (rotation) {
         DEM_SIMD
@@ -45,8 +44,7 @@ real advance_particles(Integrator scheme, Particles& p, real dt, bool rotation, 
           v(i, d) += dtl / 2 * a(i, d);
           s(i, d) += dtl * v(i, d);
         }
-        const Vec2 u = hl * min_image(Vec2{s(i, 0) - sr(i, 0), s(i, 1) - sr(i, 1)});
-        u2[q] = dot(u, u);
+        u2[q] = displacement2(hl, Vec2{s(i, 0), s(i, 1)}, Vec2{sr(i, 0), sr(i, 1)});
       }
       if (rotation) {
         DEM_SIMD

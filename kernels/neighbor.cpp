@@ -130,8 +130,7 @@ bool needs_rebuild(const NeighborList& nl, const Particles& p, const Cell& cell)
   real d2max = 0;
   Kokkos::parallel_reduce("dem::max_displacement", Kokkos::RangePolicy<ExecSpace>(0, p.n),
                           KOKKOS_LAMBDA(int i, real& m) {
-                            const Vec2 d = h * min_image(Vec2{s(i, 0) - sr(i, 0), s(i, 1) - sr(i, 1)});
-                            m = dem::max(m, dot(d, d));
+                            m = dem::max(m, displacement2(h, Vec2{s(i, 0), s(i, 1)}, Vec2{sr(i, 0), sr(i, 1)}));
                           },
                           Kokkos::Max<real>(d2max));
   return skin_exhausted(nl, cell, d2max);

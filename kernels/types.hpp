@@ -76,6 +76,11 @@ KOKKOS_INLINE_FUNCTION Mat2 operator*(real c, const Mat2& a) {
 KOKKOS_INLINE_FUNCTION Vec2 min_image(Vec2 ds) {
   return {ds.x - nearest(ds.x), ds.y - nearest(ds.y)};
 }
+// Squared real length h ds of the minimum-image reduced displacement from s0 to s.
+KOKKOS_INLINE_FUNCTION real displacement2(const Mat2& h, Vec2 s, Vec2 s0) {
+  const Vec2 u = h * min_image(s - s0);
+  return dot(u, u);
+}
 
 // Reduction value type for symmetric/general 2x2 sums (Kokkos needs +=, and volatile
 // overloads for 3.4).
