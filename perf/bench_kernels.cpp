@@ -111,23 +111,30 @@ void BM_EnergyReduction(benchmark::State& st) {
 }
 BENCHMARK(BM_EnergyReduction)->Apply(sizes);
 
-// Everything a biaxial step does, rebuilds amortised as in a run.
-}  // namespace
-
+// Everything a biaxial step does, rebuilds included, over a fixed window: every size and
+// every repetition starts from a fresh tiled state and runs the same 1,000 steps. The
+// tiles evolve alike, so every size meets the same rebuilds; a window that went on from
+// wherever the previous run stopped would compare sizes at different points of the
+// loading (a rebuild every ~150 steps late in loading, ~2,000 early) and time the
+// larger ones on fewer steps.
+constexpr long kStepsPerIteration = 20, kIterations = 50;
 void BM_BiaxialStep(benchmark::State& st) {
-  auto& sim = system(int(st.range(0)));
-  const long steps = 20;
+  dem::Simulation sim;
+  perf::make_tiled(state_dir(), int(st.range(0)), sim);
+  sim.run(50);  // settle the list and the history
   const int builds0 = sim.nl.builds;
   for (auto _ : st) {
-    sim.run(steps);
+    sim.run(kStepsPerIteration);
     Kokkos::fence();
   }
+  const double steps = double(kStepsPerIteration) * double(st.iterations());
   st.counters["particles"] = sim.p.n;
-  st.counters["steps_per_build"] = double(steps * st.iterations()) / std::max(1, sim.nl.builds - builds0);
-  st.counters["particle_steps_per_s"] =
-      benchmark::Counter(double(sim.p.n) * steps * st.iterations(), benchmark::Counter::kIsRate);
+  st.counters["steps_per_build"] = steps / std::max(1, sim.nl.builds - builds0);
+  st.counters["particle_steps_per_s"] = benchmark::Counter(double(sim.p.n) * steps, benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_BiaxialStep)->Apply(sizes);
+BENCHMARK(BM_BiaxialStep)->Apply(sizes)->Iterations(kIterations);
+
+}  // namespace
 
 int main(int argc, char** argv) {
   Kokkos::initialize(argc, argv);
@@ -136,7 +143,7 @@ int main(int argc, char** argv) {
     // DEM_BENCH_LARGE: also the whole step at 1e6 and 4e6 disks (tiling 20, 40), for GPUs.
     if (std::getenv("DEM_BENCH_LARGE"))
       benchmark::RegisterBenchmark("BM_BiaxialStep", BM_BiaxialStep)->Arg(20)->Arg(40)
-          ->Unit(benchmark::kMillisecond)->UseRealTime();
+          ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(kIterations);
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv)) rc = 1;
     else benchmark::RunSpecifiedBenchmarks();
