@@ -250,8 +250,7 @@ class Runner {
     const long steps = long(std::ceil(sc_.shake_time / sim_.dt));
     const long every = std::max(1L, steps / 20);
     while (stage_step_ < steps) {
-      advance();
-      ++stage_step_;
+      stage_step_ += advance(std::min(steps - stage_step_, every - stage_step_ % every));
       if (stage_step_ % every == 0) record();
       progress(fmt::format("t {:.1f} / {:.1f}", double(stage_step_) * sim_.dt, sc_.shake_time),
                double(stage_step_) / steps);
@@ -291,8 +290,7 @@ class Runner {
   void settle() {
     const long check = 200;
     for (;;) {
-      advance();
-      ++stage_step_;
+      stage_step_ += advance(check - stage_step_ % check);
       if (stage_step_ % check == 0 && equilibrated()) break;
       step_done();
     }
@@ -374,7 +372,9 @@ class Runner {
     }
     const double e_end = sc_.final_strain;
     for (;;) {
-      advance();
+      double next_event = std::min(next_out_, e_end);
+      if (next_snap_ < snaps.size()) next_event = std::min(next_event, snaps[next_snap_]);
+      advance(steps_before(next_event));
       const double e = eps11();
       if (e >= next_out_ - 1e-12 || e >= e_end) {
         const Row& row = record();
@@ -492,29 +492,44 @@ class Runner {
     return wall_before_ + std::chrono::duration<double>(Clock::now() - start_).count();
   }
 
-  // One step, with a periodic check for a blown-up integration: a non-finite stress or
-  // an overlap larger than the smaller radius stops the run after a last snapshot.
-  void advance() {
+  // Up to `limit` steps (at least one) in one call of sim_.run, which fuses the particle
+  // passes of consecutive steps: never past the next step-count checkpoint or blow-up
+  // check, which stay where single steps would put them. Returns the steps taken. The
+  // check for a blown-up integration, every kCheckEvery steps: a non-finite stress or an
+  // overlap larger than the smaller radius stops the run after a last snapshot.
+  static constexpr long kCheckEvery = 100;
+  long advance(long limit) {
+    long k = std::min(limit, kCheckEvery - sim_.steps % kCheckEvery);
+    if (sc_.checkpoint_steps > 0) k = std::min(k, sc_.checkpoint_steps - sim_.steps % sc_.checkpoint_steps);
+    k = std::max(1L, k);
     std::string cause;
     try {
-      sim_.step();
+      sim_.run(k);
     } catch (const std::exception& e) {
       cause = e.what();
     }
     if (cause.empty()) {
-      if (sim_.steps % 100) return;
+      if (sim_.steps % kCheckEvery) return k;
       const Mat2 st = sim_.last.stress();
       if (!std::isfinite(double(st.xx + st.xy + st.yx + st.yy)) || !std::isfinite(double(sim_.cell.h.det())))
         cause = "non-finite stress or cell";
       else if (const double ov = double(dem::max_relative_overlap(sim_.p, sim_.nl, sim_.cell)); ov > 1)
         cause = fmt::format("overlap of {:.3g} radii", ov);
-      if (cause.empty()) return;
+      if (cause.empty()) return k;
     }
     write_state(opt_.outdir + "/state", "blowup", sim_, frame_);
     throw std::runtime_error(fmt::format(
         "numerical instability in stage {} at step {} (time {:.6g}): {}; the time step is probably above the "
         "stability limit ([numerics] dt_fraction = {}). Last state: {}/state/blowup",
         stage_, sim_.steps, double(sim_.time), cause, sc_.dt_fraction, opt_.outdir));
+  }
+
+  // Steps of loading that surely leave eps11 below `target` (eps11 grows by I dt a step;
+  // one step short for rounding), at least one.
+  long steps_before(double target) const {
+    const double de = sc_.inertial_number * double(sim_.dt);
+    if (!(de > 0)) return 1;
+    return std::max(1L, long(std::min(1e9, std::floor((target - eps11()) / de))) - 1);
   }
 
   // --- measurement and output --------------------------------------------------

@@ -107,20 +107,35 @@ PairSums pair_pass(const ContactParams& c, Particles& p, NeighborList& nl, const
   return sums;
 }
 
+struct GatherSums {
+  Sum2x2 kinetic;
+  real d2max = 0;  // largest value returned by After::block
+  KOKKOS_INLINE_FUNCTION GatherSums& operator+=(const GatherSums& o) {
+    kinetic += o.kinetic;
+    d2max = dem::max(d2max, o.d2max);
+    return *this;
+  }
+  KOKKOS_INLINE_FUNCTION void operator+=(const volatile GatherSums& o) volatile {
+    kinetic += o.kinetic;
+    d2max = d2max < o.d2max ? o.d2max : d2max;
+  }
+};
+
 // Pass 2, per particle, over blocks of kLoopBlock particles: force and torque from the
 // pairs of i as first member (minus) and as second member (transpose list, ascending
-// pair order), stored in p.force, p.torque; the kinetic stress; then after(i0, ni) on the
-// block (the particle corrector, or nothing).
+// pair order), stored in p.force, p.torque; the kinetic stress; then after.block(i0, ni)
+// on the block (nothing, the corrector, or the corrector and the next step's predictor),
+// whose largest return value is d2max.
 template <class M, class After>
-Sum2x2 gather_pass(const char* name, Particles& p, const NeighborList& nl, const Cell& cell, const After& after) {
+GatherSums gather_pass(const char* name, Particles& p, const NeighborList& nl, const Cell& cell, const After& after) {
   const Mat2 h = cell.h;
   auto offs = nl.offsets; auto toffs = nl.t_offsets; auto tp = nl.t_pairs; auto fij = nl.fij; auto ft = nl.ft;
   auto r = p.radius; auto v = p.v; auto m = p.mass; auto force = p.force; auto torque = p.torque;
   constexpr bool with_torque = M::friction && M::rotation;
   const int n = p.n;
   constexpr int B = kLoopBlock;
-  Sum2x2 kinetic;
-  Kokkos::parallel_reduce(name, Kokkos::RangePolicy<ExecSpace>(0, (n + B - 1) / B), KOKKOS_LAMBDA(int blk, Sum2x2& acc) {
+  GatherSums sums;
+  Kokkos::parallel_reduce(name, Kokkos::RangePolicy<ExecSpace>(0, (n + B - 1) / B), KOKKOS_LAMBDA(int blk, GatherSums& acc) {
     const int i0 = blk * B, ni = dem::min(B, n - i0);
     const int *of = raw(offs), *tof = raw(toffs), *tpp = raw(tp);
     const auto fj = raw(fij), vv = raw(v), fo = raw(force);
@@ -150,16 +165,26 @@ Sum2x2 gather_pass(const char* name, Particles& p, const NeighborList& nl, const
       k0[q] = mm[i] * vr.x * vr.x; k1[q] = mm[i] * vr.x * vr.y;
       k2[q] = mm[i] * vr.y * vr.x; k3[q] = mm[i] * vr.y * vr.y;
     }
-    real a0 = acc.m[0], a1 = acc.m[1], a2 = acc.m[2], a3 = acc.m[3];
+    real* km = acc.kinetic.m;
+    real a0 = km[0], a1 = km[1], a2 = km[2], a3 = km[3];
     for (int q = 0; q < ni; ++q) { a0 += k0[q]; a1 += k1[q]; a2 += k2[q]; a3 += k3[q]; }
-    acc.m[0] = a0; acc.m[1] = a1; acc.m[2] = a2; acc.m[3] = a3;
-    after.block(i0, ni);
-  }, kinetic);
-  return kinetic;
+    km[0] = a0; km[1] = a1; km[2] = a2; km[3] = a3;
+    acc.d2max = dem::max(acc.d2max, after.block(i0, ni));
+  }, sums);
+  return sums;
 }
 
 struct NothingAfter {
-  KOKKOS_INLINE_FUNCTION void block(int, int) const {}
+  KOKKOS_INLINE_FUNCTION real block(int, int) const { return 0; }
+};
+struct Correct {
+  ParticleCorrector corr;
+  KOKKOS_INLINE_FUNCTION real block(int i0, int ni) const { corr.block(i0, ni); return 0; }
+};
+struct CorrectAndPredict {
+  ParticleCorrector corr;
+  ParticlePredictor pred;
+  KOKKOS_INLINE_FUNCTION real block(int i0, int ni) const { corr.block(i0, ni); return pred.block(i0, ni); }
 };
 
 ForceResult result(const PairSums& sums, const Sum2x2& kinetic, const Cell& cell) {
@@ -174,10 +199,11 @@ ForceResult result(const PairSums& sums, const Sum2x2& kinetic, const Cell& cell
 
 template <class M, class After>
 ForceResult compute(const ContactParams& c, Particles& p, NeighborList& nl, const Cell& cell, real dt,
-                    const After& after) {
+                    const After& after, real* d2max = nullptr) {
   const PairSums sums = pair_pass<M>(c, p, nl, cell, dt);
-  const Sum2x2 kinetic = gather_pass<M>("dem::force_gather", p, nl, cell, after);
-  return result(sums, kinetic, cell);
+  const GatherSums g = gather_pass<M>("dem::force_gather", p, nl, cell, after);
+  if (d2max) *d2max = g.d2max;
+  return result(sums, g.kinetic, cell);
 }
 
 // Calls f(Model<...>{}) with the model of the flags. Without friction nothing produces a
@@ -210,8 +236,18 @@ ForceResult compute_forces(const ModelFlags& fl, const ContactParams& c, Particl
 
 ForceResult compute_forces_and_correct(const ModelFlags& fl, const ContactParams& c, Particles& p, NeighborList& nl,
                                        const Cell& cell, real dt, Integrator scheme, bool rotation) {
-  const ParticleCorrector corr(scheme, p, cell, dt, rotation);
+  const Correct corr{ParticleCorrector(scheme, p, cell, dt, rotation)};
   return with_model(fl, [&](auto model) { return compute<decltype(model)>(c, p, nl, cell, dt, corr); });
+}
+
+ForceResult compute_forces_correct_and_predict(const ModelFlags& fl, const ContactParams& c, Particles& p,
+                                               NeighborList& nl, const Cell& cell, real dt, Integrator scheme,
+                                               bool rotation, real& d2max_next) {
+  const CorrectAndPredict after{ParticleCorrector(scheme, p, cell, dt, rotation),
+                                ParticlePredictor(scheme, p, dt, rotation, nl.h_ref)};
+  return with_model(fl, [&](auto model) {
+    return compute<decltype(model)>(c, p, nl, cell, dt, after, &d2max_next);
+  });
 }
 
 }  // namespace dem

@@ -9,52 +9,15 @@ using Range = Kokkos::RangePolicy<ExecSpace>;
 // Both particle passes run over blocks of kLoopBlock particles, each block one loop the
 // host compiler vectorises (DEM_SIMD); per particle the arithmetic is that of a plain
 // loop, so the results are the same.
-real advance_particles(Integrator scheme, Particles& p, real dt, bool rotation, const Mat2& h) {
-  auto s_ = p.s; auto v_ = p.v; auto a_ = p.a; auto b_ = p.b; auto sr_ = p.s_ref;
-  auto th_ = p.theta; auto om_ = p.omega; auto al_ = p.alpha; auto al3_ = p.alpha3;
-  const bool gear = scheme == Integrator::Gear;
+real advance_particles(Integrator scheme, Particles& p, real dt, bool rotation, const Mat2& h_ref) {
+  const ParticlePredictor pred(scheme, p, dt, rotation, h_ref);
   const int n = p.n;
   constexpr int B = kLoopBlock;
   real d2max = 0;
-  Kokkos::parallel_reduce(gear ? "dem::gear_predict" : "dem::verlet_kick_drift", Range(0, (n + B - 1) / B),
-                          KOKKOS_LAMBDA(int blk, real& m) {
-    const int i0 = blk * B, ni = dem::min(B, n - i0);
-    const auto s = raw(s_), v = raw(v_), a = raw(a_), b = raw(b_), sr = raw(sr_);
-    real *th = raw(th_), *om = raw(om_), *al = raw(al_), *al3 = raw(al3_);
-    const Mat2 hl = h;
-    const real dtl = dt;
-    real u2[B];
-    if (gear) {
-      DEM_SIMD
-      for (int q = 0; q < ni; ++q) {
-        const int i = i0 + q;
-        Gear::predict(s(i, 0), v(i, 0), a(i, 0), b(i, 0), dtl);
-        Gear::predict(s(i, 1), v(i, 1), a(i, 1), b(i, 1), dtl);
-        u2[q] = displacement2(hl, Vec2{s(i, 0), s(i, 1)}, Vec2{sr(i, 0), sr(i, 1)});
-      }
-      if (rotation) {
-        DEM_SIMD
-        for (int q = 0; q < ni; ++q) Gear::predict(th[i0 + q], om[i0 + q], al[i0 + q], al3[i0 + q], dtl);
-      }
-    } else {
-      DEM_SIMD
-      for (int q = 0; q < ni; ++q) {
-        const int i = i0 + q;
-        for (int d = 0; d < 2; ++d) {
-          v(i, d) += dtl / 2 * a(i, d);
-          s(i, d) += dtl * v(i, d);
-        }
-        u2[q] = displacement2(hl, Vec2{s(i, 0), s(i, 1)}, Vec2{sr(i, 0), sr(i, 1)});
-      }
-      if (rotation) {
-        DEM_SIMD
-        for (int q = 0; q < ni; ++q) {
-          om[i0 + q] += dtl / 2 * al[i0 + q];
-          th[i0 + q] += dtl * om[i0 + q];
-        }
-      }
-    }
-    for (int q = 0; q < ni; ++q) m = dem::max(m, u2[q]);
+  Kokkos::parallel_reduce(scheme == Integrator::Gear ? "dem::gear_predict" : "dem::verlet_kick_drift",
+                          Range(0, (n + B - 1) / B), KOKKOS_LAMBDA(int blk, real& m) {
+    const int i0 = blk * B;
+    m = dem::max(m, pred.block(i0, dem::min(B, n - i0)));
   }, Kokkos::Max<real>(d2max));
   return d2max;
 }
@@ -69,6 +32,11 @@ void complete_particles(Integrator scheme, Particles& p, const Cell& cell, real 
     corr.block(i0, dem::min(B, n - i0));
   });
 }
+
+ParticlePredictor::ParticlePredictor(Integrator scheme, const Particles& p, real dt_, bool rotation_,
+                                     const Mat2& h_ref_)
+    : gear(scheme == Integrator::Gear), rotation(rotation_), dt(dt_), h_ref(h_ref_),
+      s(p.s), v(p.v), a(p.a), b(p.b), sr(p.s_ref), th(p.theta), om(p.omega), al(p.alpha), al3(p.alpha3) {}
 
 ParticleCorrector::ParticleCorrector(Integrator scheme, const Particles& p, const Cell& cell, real dt_, bool rotation_)
     : gear(scheme == Integrator::Gear), rotation(rotation_), dt(dt_), hi(cell.h.inverse()),

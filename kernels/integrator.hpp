@@ -13,10 +13,11 @@ namespace dem {
 
 enum class Integrator { Gear, Verlet };
 
-// Before the force evaluation. Returns the largest squared real displacement
-// |h (s - s_ref)|^2 since the last neighbour build (h: the cell after its own advance),
+// Before the force evaluation. Returns the largest squared displacement since the last
+// neighbour build, measured in the cell of that build, |h_ref (s - s_ref)|^2 (the
+// particles' prediction does not depend on the cell, so it can run before the cell's),
 // so the rebuild check needs no pass of its own.
-real advance_particles(Integrator scheme, Particles& p, real dt, bool rotation, const Mat2& h);
+real advance_particles(Integrator scheme, Particles& p, real dt, bool rotation, const Mat2& h_ref);
 void advance_cell(Integrator scheme, Cell& cell, real dt);
 // After the force evaluation (p.force, p.torque and the measured stress are current).
 void complete_particles(Integrator scheme, Particles& p, const Cell& cell, real dt, bool rotation);
@@ -37,6 +38,58 @@ struct Gear {
     x1 += c1 * dt / 2 * d;
     x2 = acc;
     x3 += 3 * c3 / dt * d;
+  }
+};
+
+// advance_particles on particles i0 .. i0 + ni - 1 (one SIMD loop on the host); returns
+// their largest squared displacement since the build.
+struct ParticlePredictor {
+  bool gear, rotation;
+  real dt;
+  Mat2 h_ref;
+  View2<real> s, v, a, b, sr;
+  View1<real> th, om, al, al3;
+  ParticlePredictor(Integrator scheme, const Particles& p, real dt, bool rotation, const Mat2& h_ref);
+
+  KOKKOS_INLINE_FUNCTION real block(int i0, int ni) const {
+    const auto s_ = raw(s), v_ = raw(v), a_ = raw(a), b_ = raw(b), sr_ = raw(sr);
+    real *th_ = raw(th), *om_ = raw(om), *al_ = raw(al), *al3_ = raw(al3);
+    const Mat2 hl = h_ref;
+    const real dtl = dt;
+    real u2[kLoopBlock];
+    if (gear) {
+      DEM_SIMD
+      for (int q = 0; q < ni; ++q) {
+        const int i = i0 + q;
+        Gear::predict(s_(i, 0), v_(i, 0), a_(i, 0), b_(i, 0), dtl);
+        Gear::predict(s_(i, 1), v_(i, 1), a_(i, 1), b_(i, 1), dtl);
+        u2[q] = displacement2(hl, Vec2{s_(i, 0), s_(i, 1)}, Vec2{sr_(i, 0), sr_(i, 1)});
+      }
+      if (rotation) {
+        DEM_SIMD
+        for (int i = i0; i < i0 + ni; ++i) Gear::predict(th_[i], om_[i], al_[i], al3_[i], dtl);
+      }
+    } else {
+      DEM_SIMD
+      for (int q = 0; q < ni; ++q) {
+        const int i = i0 + q;
+        for (int d = 0; d < 2; ++d) {
+          v_(i, d) += dtl / 2 * a_(i, d);
+          s_(i, d) += dtl * v_(i, d);
+        }
+        u2[q] = displacement2(hl, Vec2{s_(i, 0), s_(i, 1)}, Vec2{sr_(i, 0), sr_(i, 1)});
+      }
+      if (rotation) {
+        DEM_SIMD
+        for (int i = i0; i < i0 + ni; ++i) {
+          om_[i] += dtl / 2 * al_[i];
+          th_[i] += dtl * om_[i];
+        }
+      }
+    }
+    real m = 0;
+    for (int q = 0; q < ni; ++q) m = dem::max(m, u2[q]);
+    return m;
   }
 };
 

@@ -125,7 +125,7 @@ void build_neighbors(NeighborList& nl, Particles& p, const Cell& cell, bool sort
 
 bool needs_rebuild(const NeighborList& nl, const Particles& p, const Cell& cell) {
   if (nl.builds == 0) return true;
-  const Mat2 h = cell.h;
+  const Mat2 h = nl.h_ref;
   auto s = p.s; auto sr = p.s_ref;
   real d2max = 0;
   Kokkos::parallel_reduce("dem::max_displacement", Kokkos::RangePolicy<ExecSpace>(0, p.n),
@@ -138,10 +138,13 @@ bool needs_rebuild(const NeighborList& nl, const Particles& p, const Cell& cell)
 
 bool skin_exhausted(const NeighborList& nl, const Cell& cell, real d2max) {
   if (nl.builds == 0) return true;
-  // Distances scale by at most (1 + eps) with eps the norm of (h - h_ref) h_ref^-1.
+  // h = (1 + E) h_ref with E = (h - h_ref) h_ref^-1: real lengths grow by at most a
+  // factor 1 + eps, eps = |E| (Frobenius >= spectral norm). A pair's separation changes by
+  // at most the displacements of its two particles, each (1 + eps) sqrt(d2max) (measured
+  // in the build's cell), plus eps times its separation at the build (< 2 r_max + skin).
   const Mat2 e = (cell.h - nl.h_ref) * nl.h_ref.inverse();
   const real eps = std::sqrt(e.xx * e.xx + e.xy * e.xy + e.yx * e.yx + e.yy * e.yy);
-  return 2 * std::sqrt(d2max) + eps * (2 * nl.r_max + nl.skin) > nl.skin;
+  return 2 * (1 + eps) * std::sqrt(d2max) + eps * (2 * nl.r_max + nl.skin) > nl.skin;
 }
 
 }  // namespace dem

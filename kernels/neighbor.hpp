@@ -37,7 +37,8 @@ void build_neighbors(NeighborList& nl, Particles& p, const Cell& cell, bool sort
 // True when some pair not in the list could now be within contact range: particle
 // displacements since the build plus the cell's deformation have used up the skin.
 bool needs_rebuild(const NeighborList& nl, const Particles& p, const Cell& cell);
-// The same test given the largest squared displacement since the build.
+// The same test given the largest squared displacement since the build, measured in the
+// cell of the build (|nl.h_ref (s - s_ref)|^2, as advance_particles returns it).
 bool skin_exhausted(const NeighborList& nl, const Cell& cell, real d2max);
 
 }  // namespace dem

@@ -6,17 +6,16 @@ namespace dem {
 
 using Range = Kokkos::RangePolicy<ExecSpace>;
 
-void Simulation::evaluate_forces(real dt_history, real d2max, bool correct) {
+void Simulation::rebuild_if_needed(real d2max) {
   if (d2max < 0 ? needs_rebuild(nl, p, cell) : skin_exhausted(nl, cell, d2max))
     build_neighbors(nl, p, cell, sort_every > 0 && nl.builds % sort_every == 0);
-  last = correct ? compute_forces_and_correct(model, contact, p, nl, cell, dt_history, scheme, rotates())
-                 : compute_forces(model, contact, p, nl, cell, dt_history);
-  bonds_broken += last.broken;
 }
 
 void Simulation::initialize() {
   nl.builds = 0;
-  evaluate_forces(0, -1, false);
+  rebuild_if_needed(-1);
+  last = compute_forces(model, contact, p, nl, cell, 0);
+  bonds_broken += last.broken;
   // The kernels of a model without friction (cohesion) leave the springs (bond flags) as
   // they were: cleared here, a later stage with friction (cohesion) starts from none
   // rather than from values frozen since an earlier stage.
@@ -34,13 +33,25 @@ void Simulation::initialize() {
   cell.hdd = cell.acceleration(last.stress());
 }
 
-void Simulation::step() {
+void Simulation::run(long n) {
+  real d2max = -1;
+  for (long k = 0; k < n; ++k) d2max = advance(d2max, k + 1 < n);
+}
+
+real Simulation::advance(real predicted_d2max, bool predict_next) {
   advance_cell(scheme, cell, dt);
-  const real d2max = advance_particles(scheme, p, dt, rotates(), cell.h);
-  evaluate_forces(dt, d2max, true);  // with complete_particles fused into the force gather
+  const real d2max = predicted_d2max >= 0 ? predicted_d2max : advance_particles(scheme, p, dt, rotates(), nl.h_ref);
+  rebuild_if_needed(d2max);
+  // complete_particles, and with predict_next the next step's advance_particles, fused
+  // into the force gather.
+  real d2max_next = -1;
+  last = predict_next ? compute_forces_correct_and_predict(model, contact, p, nl, cell, dt, scheme, rotates(), d2max_next)
+                      : compute_forces_and_correct(model, contact, p, nl, cell, dt, scheme, rotates());
+  bonds_broken += last.broken;
   complete_cell(scheme, cell, last.stress(), dt);
   ++steps;
   time += dt;
+  return d2max_next;
 }
 
 int Simulation::make_contacts_cohesive() {

@@ -26,8 +26,11 @@ class Simulation {
   // consistent with the state before the first step. Clears the tangential springs if
   // the model has no friction and the bonds if it has no cohesion.
   void initialize();
-  void step();
-  void run(long n) { for (long k = 0; k < n; ++k) step(); }
+  void step() { run(1); }
+  // n steps. All but the last run the next step's particle predictor in the same pass as
+  // this step's corrector (the same arithmetic as separate passes, one pass over the
+  // particles fewer); the state between two calls is always a completed step.
+  void run(long n);
 
   // Every pair in contact becomes cohesive (start of biaxial loading).
   int make_contacts_cohesive();
@@ -37,8 +40,10 @@ class Simulation {
 
  private:
   // d2max: largest squared displacement since the neighbour build (< 0: compute it).
-  // correct: also complete_particles (in the same pass as the force gather).
-  void evaluate_forces(real dt_history, real d2max, bool correct);
+  void rebuild_if_needed(real d2max);
+  // One step; predicted_d2max >= 0: the particles are already predicted (by the previous
+  // step, which returned it). Returns the next step's d2max if predict_next, else -1.
+  real advance(real predicted_d2max, bool predict_next);
 };
 
 }  // namespace dem

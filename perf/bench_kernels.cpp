@@ -92,7 +92,7 @@ template <dem::Integrator S>
 void BM_Integrate(benchmark::State& st) {
   auto& sim = system(int(st.range(0)));
   for (auto _ : st) {
-    benchmark::DoNotOptimize(dem::advance_particles(S, sim.p, 1e-9, true, sim.cell.h));
+    benchmark::DoNotOptimize(dem::advance_particles(S, sim.p, 1e-9, true, sim.nl.h_ref));
     dem::complete_particles(S, sim.p, sim.cell, 1e-9, true);
     Kokkos::fence();
   }

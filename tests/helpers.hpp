@@ -273,5 +273,37 @@ inline double total_disk_area(const std::vector<Disk>& d) {
   return a;
 }
 
+// A dense, bonded, frictional packing with history in every array, both diagonal cell
+// components stress-controlled (the cell moves), after 600 steps with `scheme`.
+inline Simulation bonded_packing(Integrator scheme = Integrator::Gear) {
+  const Mat2 h{12, 0, 0, 12};
+  Simulation sim = make_sim(h, grid_disks(12, 12, h, 1.5, 0.2, 0.3, 7));
+  sim.model = {true, true, true, true};
+  sim.scheme = scheme;
+  sim.contact.mu = real(0.5); sim.contact.f0 = real(1); sim.contact.zeta = real(0.1);
+  sim.cell.mode[0] = sim.cell.mode[3] = Control::Stress;
+  sim.cell.sigma_ext = {1, 0, 0, 1};
+  sim.cell.mass = 10; sim.cell.damping = 50;
+  sim.sort_every = 2;
+  sim.initialize();
+  sim.dt = real(0.05) * sim.contact_time();
+  sim.run(300);
+  sim.make_contacts_cohesive();
+  sim.run(300);
+  return sim;
+}
+
+// Host copy of a View1 or View2 as a flat vector (for exact comparisons).
+template <class V>
+std::vector<real> host(const V& v) {
+  auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), v);
+  std::vector<real> out;
+  for (size_t i = 0; i < v.extent(0); ++i) {
+    if constexpr (V::rank == 2) out.insert(out.end(), {h(i, 0), h(i, 1)});
+    else out.push_back(h(i));
+  }
+  return out;
+}
+
 }  // namespace test
 }  // namespace dem

@@ -134,6 +134,16 @@ Simulation packing_chain(const std::vector<double>& kappas, F&& on_level, double
     quench(sim);
     sim.initialize();
     r = settle(sim, 1.0, 100000);
+    // A rattler (no contacts, so no damper) that the re-settling set moving loses its
+    // energy only in rare collisions: kinetic / elastic energy (elastic ~ 1 / kappa) then
+    // decays over many more steps than the contact network needs, and how many depends on
+    // round-off (thread count). Stopping the particles once more leaves the network's
+    // equilibrium, which is what is measured.
+    for (int again = 0; again < 2 && !r.converged; ++again) {
+      quench(sim);
+      sim.initialize();
+      r = settle(sim, 1.0, 100000);
+    }
     on_level(kappa, sim, r);
   }
   return sim;

@@ -71,34 +71,8 @@ TEST(CheckpointFormat, CheckedAccessNamesTheRecord) {
   EXPECT_EQ(message([&] { r.get<double>("a", 1); }), "test: record 'a' has rank 2, expected 1");
 }
 
-// A dense, bonded, frictional packing with history in every array.
-Simulation bonded_packing() {
-  const Mat2 h{12, 0, 0, 12};
-  Simulation sim = test::make_sim(h, test::grid_disks(12, 12, h, 1.5, 0.2, 0.3, 7));
-  sim.model = {true, true, true, true};
-  sim.contact.mu = real(0.5); sim.contact.f0 = real(1); sim.contact.zeta = real(0.1);
-  sim.cell.mode[0] = sim.cell.mode[3] = Control::Stress;
-  sim.cell.sigma_ext = {1, 0, 0, 1};
-  sim.cell.mass = 10; sim.cell.damping = 50;
-  sim.sort_every = 2;
-  sim.initialize();
-  sim.dt = real(0.05) * sim.contact_time();
-  sim.run(300);
-  sim.make_contacts_cohesive();
-  sim.run(300);
-  return sim;
-}
-
-template <class V>
-std::vector<real> host(const V& v) {
-  auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), v);
-  std::vector<real> out;
-  for (size_t i = 0; i < v.extent(0); ++i) {
-    if constexpr (V::rank == 2) out.insert(out.end(), {h(i, 0), h(i, 1)});
-    else out.push_back(h(i));
-  }
-  return out;
-}
+using test::bonded_packing;
+using test::host;
 
 TEST(Checkpoint, ContinuedSimulationRepeatsTheOriginalExactly) {
   Simulation a = bonded_packing();
