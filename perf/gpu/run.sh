@@ -28,8 +28,8 @@ cmake -DEXE_A=build/openmp/tests/dem-trajectory -DENV_A=OMP_NUM_THREADS=2 \
 state=build/perf-state/checkpoint.bin  # written by the OpenMP app, read by the CUDA benchmark
 [ -f "$state" ] || build/openmp/app/dem-biaxial perf/state.toml -o build/perf-state --no-figures
 echo "== whole biaxial step on the GPU"
-DEM_BENCH_LARGE=1 DEM_BENCH_STATE=$state build/cuda/perf/dem-bench --benchmark_filter='^BM_BiaxialStep/(6|20|40)/' \
-  --benchmark_min_time=2
+# Each size: a fresh tiled state, 1,000 timed steps (fixed: BM_BiaxialStep's window).
+DEM_BENCH_LARGE=1 DEM_BENCH_STATE=$state build/cuda/perf/dem-bench --benchmark_filter='^BM_BiaxialStep/(6|20|40)/'
 
 echo "== the app on the GPU: the quick scene (2,500 disks), against the OpenMP run"
 for b in openmp cuda; do
