@@ -19,7 +19,7 @@
 #include <cstdio>
 #include <vector>
 
-#include "helpers.hpp"
+#include "same_state.hpp"
 
 using namespace dem;
 using namespace dem::test;
@@ -141,18 +141,7 @@ TEST(FusedPasses, RunOfStepsEqualsSingleSteps) {
     a.run(400);
     for (int k = 0; k < 400; ++k) b.step();
     EXPECT_GT(a.nl.builds, builds0 + 1);
-    EXPECT_EQ(a.nl.builds, b.nl.builds);
-    EXPECT_EQ(a.bonds_broken, b.bonds_broken);
-    EXPECT_EQ(host(a.p.s), host(b.p.s));
-    EXPECT_EQ(host(a.p.v), host(b.p.v));
-    EXPECT_EQ(host(a.p.a), host(b.p.a));
-    EXPECT_EQ(host(a.p.b), host(b.p.b));
-    EXPECT_EQ(host(a.p.omega), host(b.p.omega));
-    EXPECT_EQ(host(a.p.theta), host(b.p.theta));
-    EXPECT_EQ(host(a.nl.ft), host(b.nl.ft));
-    const Mat2 sa = a.last.stress(), sb = b.last.stress();
-    EXPECT_EQ(sa.xx, sb.xx); EXPECT_EQ(sa.xy, sb.xy); EXPECT_EQ(sa.yy, sb.yy);
-    EXPECT_EQ(a.cell.h.xx, b.cell.h.xx); EXPECT_EQ(a.cell.h.yy, b.cell.h.yy);
+    expect_same_state(a, b);
   }
 }
 

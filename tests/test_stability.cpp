@@ -131,18 +131,16 @@ Simulation packing_chain(const std::vector<double>& kappas, F&& on_level, double
   for (double kappa : kappas) {
     if (kappa <= 100) continue;
     set_stiffness(sim, kappa, dtf);
-    quench(sim);
-    sim.initialize();
-    r = settle(sim, 1.0, 100000);
-    // A rattler (no contacts, so no damper) that the re-settling set moving loses its
-    // energy only in rare collisions: kinetic / elastic energy (elastic ~ 1 / kappa) then
-    // decays over many more steps than the contact network needs, and how many depends on
-    // round-off (thread count). Stopping the particles once more leaves the network's
-    // equilibrium, which is what is measured.
-    for (int again = 0; again < 2 && !r.converged; ++again) {
+    // Up to three attempts: a rattler (no contacts, so no damper) that the re-settling set
+    // moving loses its energy only in rare collisions, so kinetic / elastic energy
+    // (elastic ~ 1 / kappa) decays over many more steps than the contact network needs,
+    // and how many depends on round-off (thread count). Stopping the particles once more
+    // leaves the network's equilibrium, which is what is measured.
+    for (int attempt = 0; attempt < 3; ++attempt) {
       quench(sim);
       sim.initialize();
       r = settle(sim, 1.0, 100000);
+      if (r.converged) break;
     }
     on_level(kappa, sim, r);
   }

@@ -3,7 +3,7 @@
 // repeats the original bit for bit.
 #include <gtest/gtest.h>
 
-#include "../helpers.hpp"
+#include "../same_state.hpp"
 #include "checkpoint.hpp"
 
 namespace {
@@ -72,7 +72,6 @@ TEST(CheckpointFormat, CheckedAccessNamesTheRecord) {
 }
 
 using test::bonded_packing;
-using test::host;
 
 TEST(Checkpoint, ContinuedSimulationRepeatsTheOriginalExactly) {
   Simulation a = bonded_packing();
@@ -86,15 +85,7 @@ TEST(Checkpoint, ContinuedSimulationRepeatsTheOriginalExactly) {
   a.run(400);
   b.run(400);  // crosses neighbour rebuilds and re-sorts
   EXPECT_GT(a.nl.builds, 1);
-  EXPECT_EQ(a.steps, b.steps);
-  EXPECT_EQ(a.bonds_broken, b.bonds_broken);
-  EXPECT_EQ(host(a.p.s), host(b.p.s));
-  EXPECT_EQ(host(a.p.v), host(b.p.v));
-  EXPECT_EQ(host(a.p.omega), host(b.p.omega));
-  EXPECT_EQ(host(a.nl.ft), host(b.nl.ft));
-  const Mat2 sa = a.last.stress(), sb = b.last.stress();
-  EXPECT_EQ(sa.xx, sb.xx); EXPECT_EQ(sa.xy, sb.xy); EXPECT_EQ(sa.yy, sb.yy);
-  EXPECT_EQ(a.cell.h.xx, b.cell.h.xx); EXPECT_EQ(a.cell.h.yy, b.cell.h.yy);
+  test::expect_same_state(a, b);
 }
 
 // A well-formed file (valid checksum) with an index out of range is still refused,
