@@ -18,6 +18,8 @@ inline void expect_same_state(const Simulation& a, const Simulation& b) {
   EXPECT_EQ(host(a.p.b), host(b.p.b));
   EXPECT_EQ(host(a.p.theta), host(b.p.theta));
   EXPECT_EQ(host(a.p.omega), host(b.p.omega));
+  EXPECT_EQ(host(a.p.force), host(b.p.force));
+  EXPECT_EQ(host(a.p.torque), host(b.p.torque));
   EXPECT_EQ(host(a.nl.ft), host(b.nl.ft));
   const Mat2 sa = a.last.stress(), sb = b.last.stress();
   EXPECT_EQ(sa.xx, sb.xx); EXPECT_EQ(sa.xy, sb.xy); EXPECT_EQ(sa.yy, sb.yy);
