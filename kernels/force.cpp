@@ -142,24 +142,20 @@ GatherSums gather_pass(const char* name, Particles& p, const NeighborList& nl, c
     const real *fts = raw(ft), *rr = raw(r), *mm = raw(m);
     real* tq = raw(torque);
     const Mat2 hl = h;
-    BlockForces bf;
-    for (int q = 0; q < ni; ++q) {
-      const int i = i0 + q;
+    for (int i = i0; i < i0 + ni; ++i) {
       real fx = 0, fy = 0, ftsum = 0;
       for (int k = of[i]; k < of[i + 1]; ++k) {
         fx -= fj(k, 0); fy -= fj(k, 1);
         if (with_torque) ftsum += fts[k];
       }
-      for (int t = tof[i]; t < tof[i + 1]; ++t) {
-        const int k = tpp[t];
+      for (int q = tof[i]; q < tof[i + 1]; ++q) {
+        const int k = tpp[q];
         fx += fj(k, 0); fy += fj(k, 1);
         if (with_torque) ftsum += fts[k];
       }
-      bf.fx[q] = fx; bf.fy[q] = fy;
-      bf.tq[q] = with_torque ? -rr[i] * ftsum : real(0);
+      fo(i, 0) = fx; fo(i, 1) = fy;
+      tq[i] = with_torque ? -rr[i] * ftsum : real(0);
     }
-    if (After::store_forces)
-      for (int q = 0; q < ni; ++q) { fo(i0 + q, 0) = bf.fx[q]; fo(i0 + q, 1) = bf.fy[q]; tq[i0 + q] = bf.tq[q]; }
     // Kinetic stress terms as one SIMD loop, summed in particle order.
     real k0[B], k1[B], k2[B], k3[B];
     DEM_SIMD
@@ -173,31 +169,22 @@ GatherSums gather_pass(const char* name, Particles& p, const NeighborList& nl, c
     real a0 = km[0], a1 = km[1], a2 = km[2], a3 = km[3];
     for (int q = 0; q < ni; ++q) { a0 += k0[q]; a1 += k1[q]; a2 += k2[q]; a3 += k3[q]; }
     km[0] = a0; km[1] = a1; km[2] = a2; km[3] = a3;
-    acc.d2max = dem::max(acc.d2max, after.block(i0, ni, bf));
+    acc.d2max = dem::max(acc.d2max, after.block(i0, ni));
   }, sums);
   return sums;
 }
 
-// store_forces: whether the gather writes p.force and p.torque. The fused predictor runs
-// on every step of Simulation::run but its last, whose forces are the ones kept; the
-// others' are only needed by the corrector, which gets them from the block.
 struct NothingAfter {
-  static constexpr bool store_forces = true;
-  KOKKOS_INLINE_FUNCTION real block(int, int, const BlockForces&) const { return 0; }
+  KOKKOS_INLINE_FUNCTION real block(int, int) const { return 0; }
 };
 struct Correct {
-  static constexpr bool store_forces = true;
   ParticleCorrector corr;
-  KOKKOS_INLINE_FUNCTION real block(int i0, int ni, const BlockForces& f) const { corr.block(i0, ni, f); return 0; }
+  KOKKOS_INLINE_FUNCTION real block(int i0, int ni) const { corr.block(i0, ni); return 0; }
 };
 struct CorrectAndPredict {
-  static constexpr bool store_forces = false;
   ParticleCorrector corr;
   ParticlePredictor pred;
-  KOKKOS_INLINE_FUNCTION real block(int i0, int ni, const BlockForces& f) const {
-    corr.block(i0, ni, f);
-    return pred.block(i0, ni);
-  }
+  KOKKOS_INLINE_FUNCTION real block(int i0, int ni) const { corr.block(i0, ni); return pred.block(i0, ni); }
 };
 
 ForceResult result(const PairSums& sums, const Sum2x2& kinetic, const Cell& cell) {

@@ -34,8 +34,7 @@ ForceResult compute_forces_and_correct(const ModelFlags& flags, const ContactPar
 
 // compute_forces_and_correct, then the next step's advance_particles(scheme, p, dt,
 // rotation, nl.h_ref) in the same pass (the prediction needs neither the cell nor the
-// other particles); d2max_next is what that advance_particles would return. Leaves
-// p.force and p.torque as they were: the corrector takes the forces from the gather.
+// other particles); d2max_next is what that advance_particles would return.
 ForceResult compute_forces_correct_and_predict(const ModelFlags& flags, const ContactParams& c, Particles& p,
                                                NeighborList& nl, const Cell& cell, real dt, Integrator scheme,
                                                bool rotation, real& d2max_next);

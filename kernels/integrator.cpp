@@ -26,13 +26,10 @@ void complete_particles(Integrator scheme, Particles& p, const Cell& cell, real 
   const ParticleCorrector corr(scheme, p, cell, dt, rotation);
   const int n = p.n;
   constexpr int B = kLoopBlock;
-  auto f = p.force; auto tq = p.torque;
   Kokkos::parallel_for(scheme == Integrator::Gear ? "dem::gear_correct" : "dem::verlet_kick",
                        Range(0, (n + B - 1) / B), KOKKOS_LAMBDA(int blk) {
-    const int i0 = blk * B, ni = dem::min(B, n - i0);
-    BlockForces bf;
-    for (int q = 0; q < ni; ++q) { bf.fx[q] = f(i0 + q, 0); bf.fy[q] = f(i0 + q, 1); bf.tq[q] = tq(i0 + q); }
-    corr.block(i0, ni, bf);
+    const int i0 = blk * B;
+    corr.block(i0, dem::min(B, n - i0));
   });
 }
 
@@ -43,8 +40,8 @@ ParticlePredictor::ParticlePredictor(Integrator scheme, const Particles& p, real
 
 ParticleCorrector::ParticleCorrector(Integrator scheme, const Particles& p, const Cell& cell, real dt_, bool rotation_)
     : gear(scheme == Integrator::Gear), rotation(rotation_), dt(dt_), hi(cell.h.inverse()),
-      s(p.s), v(p.v), a(p.a), b(p.b), th(p.theta), om(p.omega), al(p.alpha), al3(p.alpha3), m(p.mass),
-      J(p.inertia) {}
+      s(p.s), v(p.v), a(p.a), b(p.b), f(p.force), th(p.theta), om(p.omega), al(p.alpha), al3(p.alpha3),
+      tq(p.torque), m(p.mass), J(p.inertia) {}
 
 void advance_cell(Integrator scheme, Cell& c, real dt) {
   c.apply_rates();

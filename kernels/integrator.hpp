@@ -93,56 +93,44 @@ struct ParticlePredictor {
   }
 };
 
-// Force and torque on the particles of one block, indexed from the block's first one: the
-// gather hands them to the corrector in registers or L1 rather than through p.force.
-struct BlockForces {
-  real fx[kLoopBlock], fy[kLoopBlock], tq[kLoopBlock];
-};
-
 // The particle half of complete_particles (Gear corrector, or Verlet's second kick) on
-// particles i0 .. i0 + ni - 1, from their forces f: one SIMD loop on the host.
+// particles i0 .. i0 + ni - 1, from p.force and p.torque: one SIMD loop on the host.
 struct ParticleCorrector {
   bool gear, rotation;
   real dt;
   Mat2 hi;  // h^-1 of the cell the forces were evaluated in
-  View2<real> s, v, a, b;
-  View1<real> th, om, al, al3, m, J;
+  View2<real> s, v, a, b, f;
+  View1<real> th, om, al, al3, tq, m, J;
   ParticleCorrector(Integrator scheme, const Particles& p, const Cell& cell, real dt, bool rotation);
 
-  KOKKOS_INLINE_FUNCTION void block(int i0, int ni, const BlockForces& f) const {
-    const auto s_ = raw(s), v_ = raw(v), a_ = raw(a), b_ = raw(b);
+  KOKKOS_INLINE_FUNCTION void block(int i0, int ni) const {
+    const auto s_ = raw(s), v_ = raw(v), a_ = raw(a), b_ = raw(b), f_ = raw(f);
     real *th_ = raw(th), *om_ = raw(om), *al_ = raw(al), *al3_ = raw(al3);
-    const real *m_ = raw(m), *J_ = raw(J);
+    const real *tq_ = raw(tq), *m_ = raw(m), *J_ = raw(J);
     const Mat2 hil = hi;
     const real dtl = dt;
     if (gear) {
       DEM_SIMD
-      for (int q = 0; q < ni; ++q) {
-        const int i = i0 + q;
-        const Vec2 acc = (real(1) / m_[i]) * (hil * Vec2{f.fx[q], f.fy[q]});
+      for (int i = i0; i < i0 + ni; ++i) {
+        const Vec2 acc = (real(1) / m_[i]) * (hil * Vec2{f_(i, 0), f_(i, 1)});
         Gear::correct(s_(i, 0), v_(i, 0), a_(i, 0), b_(i, 0), acc.x, dtl);
         Gear::correct(s_(i, 1), v_(i, 1), a_(i, 1), b_(i, 1), acc.y, dtl);
       }
       if (rotation) {
         DEM_SIMD
-        for (int q = 0; q < ni; ++q) {
-          const int i = i0 + q;
-          Gear::correct(th_[i], om_[i], al_[i], al3_[i], f.tq[q] / J_[i], dtl);
-        }
+        for (int i = i0; i < i0 + ni; ++i) Gear::correct(th_[i], om_[i], al_[i], al3_[i], tq_[i] / J_[i], dtl);
       }
     } else {
       DEM_SIMD
-      for (int q = 0; q < ni; ++q) {
-        const int i = i0 + q;
-        const Vec2 acc = (real(1) / m_[i]) * (hil * Vec2{f.fx[q], f.fy[q]});
+      for (int i = i0; i < i0 + ni; ++i) {
+        const Vec2 acc = (real(1) / m_[i]) * (hil * Vec2{f_(i, 0), f_(i, 1)});
         a_(i, 0) = acc.x; a_(i, 1) = acc.y;
         v_(i, 0) += dtl / 2 * acc.x; v_(i, 1) += dtl / 2 * acc.y;
       }
       if (rotation) {
         DEM_SIMD
-        for (int q = 0; q < ni; ++q) {
-          const int i = i0 + q;
-          al_[i] = f.tq[q] / J_[i];
+        for (int i = i0; i < i0 + ni; ++i) {
+          al_[i] = tq_[i] / J_[i];
           om_[i] += dtl / 2 * al_[i];
         }
       }

@@ -29,8 +29,7 @@ class Simulation {
   void step() { run(1); }
   // n steps. All but the last run the next step's particle predictor in the same pass as
   // this step's corrector (the same arithmetic as separate passes, one pass over the
-  // particles fewer); the state between two calls is always a completed step, with
-  // p.force and p.torque those of its last force evaluation.
+  // particles fewer); the state between two calls is always a completed step.
   void run(long n);
 
   // Every pair in contact becomes cohesive (start of biaxial loading).
