@@ -12,6 +12,7 @@
 
 #include <fmt/format.h>
 
+#include "block_reduce.hpp"
 #include "checkpoint.hpp"
 #include "files.hpp"
 #include "signals.hpp"
@@ -30,19 +31,16 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 // Free functions, not members: nvcc allows no device lambda in a private member function.
+// Summed in a fixed order: the cell's mass is set from the total mass, so the dynamics
+// must not depend on how the threads split the sum.
 double total_mass(const dem::Particles& p) {
-  double m = 0;
   auto mass = p.mass;
-  Kokkos::parallel_reduce("dem::total_mass", Kokkos::RangePolicy<dem::ExecSpace>(0, p.n),
-                          KOKKOS_LAMBDA(int i, double& acc) { acc += mass(i); }, m);
-  return m;
+  return dem::ordered_sum<double>("dem::total_mass", p.n, KOKKOS_LAMBDA(int i, double& acc) { acc += mass(i); });
 }
 double solid_area(const dem::Particles& p) {
-  double a = 0;
   auto rad = p.radius;
-  Kokkos::parallel_reduce("dem::solid_area", Kokkos::RangePolicy<dem::ExecSpace>(0, p.n),
-                          KOKKOS_LAMBDA(int i, double& acc) { acc += M_PI * rad(i) * rad(i); }, a);
-  return a;
+  return dem::ordered_sum<double>("dem::solid_area", p.n,
+                                  KOKKOS_LAMBDA(int i, double& acc) { acc += M_PI * rad(i) * rad(i); });
 }
 
 struct Row {
@@ -480,9 +478,12 @@ class Runner {
     csv_ = r.text("run.csv");
     const std::string backend = r.text("run.backend");
     const int32_t threads = r.scalar<int32_t>("run.threads");
-    if (backend != dem::ExecSpace::name() || threads != dem::ExecSpace().concurrency())
+    // The host backends (Serial, OpenMP on any thread count) give the same bits; a device
+    // backend sums in another order.
+    if (backend != dem::ExecSpace::name())
       log(fmt::format("note: the checkpoint was written by {} with {} threads, this run uses {} with {}; the "
-                      "continuation differs from an uninterrupted run at round-off level",
+                      "continuation may differ from an uninterrupted run at round-off level (Serial and "
+                      "OpenMP on any thread count agree bit for bit)",
                       backend, threads, dem::ExecSpace::name(), dem::ExecSpace().concurrency()));
     progress_steps_ = sim_.steps;
     log(fmt::format("resuming at step {} (stage {})", sim_.steps, stage_name(*resume_at_)));

@@ -1,5 +1,7 @@
 #include "diagnostics.hpp"
 
+#include "block_reduce.hpp"
+
 #include <vector>
 
 namespace dem {
@@ -20,34 +22,35 @@ Energies energies(const Particles& p, const NeighborList& nl, const Cell& cell, 
   Energies e;
   const Mat2 h = cell.h;
   auto v = p.v; auto m = p.mass; auto J = p.inertia; auto om = p.omega;
-  Kokkos::parallel_reduce("dem::kinetic_energy", Range(0, p.n), KOKKOS_LAMBDA(int i, real& kt, real& kr) {
+  const auto kin = ordered_sum<Sums<2>>("dem::kinetic_energy", p.n, KOKKOS_LAMBDA(int i, Sums<2>& acc) {
     const Vec2 vr = h * Vec2{v(i, 0), v(i, 1)};
-    kt += real(0.5) * m(i) * dot(vr, vr);
-    kr += real(0.5) * J(i) * om(i) * om(i);
-  }, e.kinetic_translation, e.kinetic_rotation);
+    acc.v[0] += real(0.5) * m(i) * dot(vr, vr);
+    acc.v[1] += real(0.5) * J(i) * om(i) * om(i);
+  });
+  e.kinetic_translation = kin.v[0]; e.kinetic_rotation = kin.v[1];
   auto pi = nl.pair_i; auto pj = nl.pair_j; auto s = p.s; auto r = p.radius; auto ft = nl.ft;
   const real kn = c.kn, kt = c.kt;
-  Kokkos::parallel_reduce("dem::elastic_energy", Range(0, nl.n_pairs), KOKKOS_LAMBDA(int k, real& el) {
+  e.elastic = ordered_sum<real>("dem::elastic_energy", nl.n_pairs, KOKKOS_LAMBDA(int k, real& el) {
     const real d = pair_overlap(k, pi, pj, s, r, h);
     if (d >= 0) el += real(0.5) * kn * d * d + (kt > 0 ? ft(k) * ft(k) / (2 * kt) : real(0));
-  }, e.elastic);
+  });
   return e;
 }
 
 real unbalanced_force(const Particles& p, const NeighborList& nl, const Cell& cell, const ContactParams& c) {
   auto f = p.force;
-  real fsum = 0, fcsum = 0;
-  int nc = 0;
-  Kokkos::parallel_reduce("dem::resultant_sum", Range(0, p.n), KOKKOS_LAMBDA(int i, real& acc) {
+  const real fsum = ordered_sum<real>("dem::resultant_sum", p.n, KOKKOS_LAMBDA(int i, real& acc) {
     acc += sqrt(f(i, 0) * f(i, 0) + f(i, 1) * f(i, 1));
-  }, fsum);
+  });
   auto pi = nl.pair_i; auto pj = nl.pair_j; auto s = p.s; auto r = p.radius;
   const Mat2 h = cell.h;
   const real kn = c.kn;
-  Kokkos::parallel_reduce("dem::contact_force_sum", Range(0, nl.n_pairs), KOKKOS_LAMBDA(int k, real& acc, int& cnt) {
+  // Sum of the contact forces and number of contacts (exact in a real below 2^24).
+  const auto fc = ordered_sum<Sums<2>>("dem::contact_force_sum", nl.n_pairs, KOKKOS_LAMBDA(int k, Sums<2>& acc) {
     const real d = pair_overlap(k, pi, pj, s, r, h);
-    if (d >= 0) { acc += kn * d; cnt += 1; }
-  }, fcsum, nc);
+    if (d >= 0) { acc.v[0] += kn * d; acc.v[1] += 1; }
+  });
+  const real fcsum = fc.v[0], nc = fc.v[1];
   if (nc == 0 || fcsum == 0) return 0;
   return (fsum / p.n) / (fcsum / nc);
 }

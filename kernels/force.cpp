@@ -1,5 +1,6 @@
 #include "force.hpp"
 
+#include "block_reduce.hpp"
 #include "integrator.hpp"
 
 namespace dem {
@@ -40,8 +41,8 @@ int lookahead(const NeighborList& nl, int n) {
 
 // Pass 1 over the pairs: contact law, history update, contact stress; fij(k) is the
 // force on pair_j(k). Blocks of kLoopBlock pairs: on the host each block is one SIMD loop
-// (the law is branch-free) whose per-pair stress terms are then summed in list order, so
-// that the sums are those of a plain loop over the pairs.
+// (the law is branch-free) whose per-pair stress terms are then summed in list order;
+// block_reduce adds the blocks' sums in block order (whatever the thread count).
 template <class M>
 PairSums pair_pass(const ContactParams& c, Particles& p, NeighborList& nl, const Cell& cell, real dt) {
   const Mat2 h = cell.h, hd = cell.hd;
@@ -52,9 +53,8 @@ PairSums pair_pass(const ContactParams& c, Particles& p, NeighborList& nl, const
   if (nl.ahead < 0) nl.ahead = lookahead(nl, n);
   const int ahead = nl.ahead;
   constexpr int B = kLoopBlock;
-  PairSums sums;
-  Kokkos::parallel_reduce(kernel_name(M::friction, M::cohesion), Kokkos::RangePolicy<ExecSpace>(0, (np + B - 1) / B),
-                          KOKKOS_LAMBDA(int blk, PairSums& acc) {
+  return block_reduce<PairSums>(kernel_name(M::friction, M::cohesion), (np + B - 1) / B,
+                                KOKKOS_LAMBDA(int blk, PairSums& acc) {
     const int k0 = blk * B, nk = dem::min(B, np - k0), p_n = n;
     real st0[B], st1[B], st2[B], st3[B], fel[B];
     int flags[B];  // bit 0: touching, 1: cohesive, 2: bond broken
@@ -103,8 +103,7 @@ PairSums pair_pass(const ContactParams& c, Particles& p, NeighborList& nl, const
       acc.fn += fel[q];
       acc.contacts += flags[q] & 1; acc.cohesive += (flags[q] >> 1) & 1; acc.broken += (flags[q] >> 2) & 1;
     }
-  }, sums);
-  return sums;
+  });
 }
 
 struct GatherSums {
@@ -134,8 +133,7 @@ GatherSums gather_pass(const char* name, Particles& p, const NeighborList& nl, c
   constexpr bool with_torque = M::friction && M::rotation;
   const int n = p.n;
   constexpr int B = kLoopBlock;
-  GatherSums sums;
-  Kokkos::parallel_reduce(name, Kokkos::RangePolicy<ExecSpace>(0, (n + B - 1) / B), KOKKOS_LAMBDA(int blk, GatherSums& acc) {
+  return block_reduce<GatherSums>(name, (n + B - 1) / B, KOKKOS_LAMBDA(int blk, GatherSums& acc) {
     const int i0 = blk * B, ni = dem::min(B, n - i0);
     const int *of = raw(offs), *tof = raw(toffs), *tpp = raw(tp);
     const auto fj = raw(fij), vv = raw(v), fo = raw(force);
@@ -170,8 +168,7 @@ GatherSums gather_pass(const char* name, Particles& p, const NeighborList& nl, c
     for (int q = 0; q < ni; ++q) { a0 += k0[q]; a1 += k1[q]; a2 += k2[q]; a3 += k3[q]; }
     km[0] = a0; km[1] = a1; km[2] = a2; km[3] = a3;
     acc.d2max = dem::max(acc.d2max, after.block(i0, ni));
-  }, sums);
-  return sums;
+  });
 }
 
 struct NothingAfter {

@@ -22,12 +22,16 @@ min_time = os.environ.get("MIN_TIME", "0.5")
 env = dict(os.environ, OMP_NUM_THREADS=threads, OMP_PROC_BIND="false")
 state = os.environ.get("DEM_BENCH_STATE", "build/perf-state/state/iso")
 states = {A: os.environ.get("DEM_BENCH_STATE_A", state), B: os.environ.get("DEM_BENCH_STATE_B", state)}
+# The two vCPUs of the development machine run at persistently different speeds (CPU 0
+# 1.3x slower than CPU 1 on 2026-12-14): one-thread runs are pinned to one CPU (PIN_CPU,
+# default the last), or each process would land on either and time that, not the code.
+pin = ["taskset", "-c", os.environ.get("PIN_CPU", str(os.cpu_count() - 1))] if threads == "1" else []
 res = {A: {}, B: {}}
 load = [os.getloadavg()[0]]
 t0 = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())
 for r in range(reps):
     for exe in ((A, B) if r % 2 == 0 else (B, A)):
-        out = subprocess.run([exe, "--benchmark_filter=" + filt, "--benchmark_format=json",
+        out = subprocess.run(pin + [exe, "--benchmark_filter=" + filt, "--benchmark_format=json",
                               "--benchmark_min_time=" + min_time], env=dict(env, DEM_BENCH_STATE=states[exe]), capture_output=True, text=True, check=True).stdout
         for b in json.loads(out)["benchmarks"]:
             res[exe].setdefault(b["name"], []).append(b["real_time"] * {"ms": 1, "us": 1e-3, "ns": 1e-6}[b["time_unit"]])

@@ -60,23 +60,18 @@ set_target_properties(dem_trajectory PROPERTIES OUTPUT_NAME dem-trajectory)
 add_executable(dem_trajectory_compare compare_trajectories.cpp)
 set_target_properties(dem_trajectory_compare PROPERTIES OUTPUT_NAME dem-trajectory-compare)
 
-# Tolerance of the trajectory comparisons, relative to each column's largest value.
-# The kernels sum the contact stress in a reduction whose order depends on the thread
-# count (and backend); the stress drives the stress-controlled cell, so the two runs
-# differ from the first step at round-off (1e-16) and the dense, frictional packing
-# amplifies that difference. Measured after the 2000 steps of the scenario: 2.5e-10
-# (worst column: torques) for 1 vs 2 threads and for Serial vs OpenMP, 40 times below
-# the tolerance; any real discrepancy (a race, a missed pair, a wrong history
-# transfer) changes forces at O(1). Longer runs are not comparable this way: the
-# difference keeps growing (5e-10 at 4000 steps; in a looser, gas-like variant of the
-# scenario it reached O(1) by 8000 steps).
-set(DEM_TRAJECTORY_TOL 1e-8)
+# Thread count and backend: every floating-point sum that feeds the dynamics (the
+# contact and kinetic stress) is kept per block and added in block order (block_reduce),
+# so Serial, OpenMP on 1 thread and OpenMP on 2 threads (dynamically scheduled) must give
+# the same bits (tolerance 0; the scenario's 2000 steps of a dense, frictional packing
+# amplify any round-off difference to 1e-10 and more). Before block_reduce they differed
+# by 2.5e-10 after 2000 steps.
 
 add_test(NAME trajectory_omp_1_vs_2_threads
   COMMAND ${CMAKE_COMMAND}
     -DEXE_A=$<TARGET_FILE:dem_trajectory> -DENV_A=OMP_NUM_THREADS=1
     -DEXE_B=$<TARGET_FILE:dem_trajectory> -DENV_B=OMP_NUM_THREADS=2
-    -DCOMPARE=$<TARGET_FILE:dem_trajectory_compare> -DTOL=${DEM_TRAJECTORY_TOL}
+    -DCOMPARE=$<TARGET_FILE:dem_trajectory_compare> -DTOL=0
     -DOUT=${CMAKE_CURRENT_BINARY_DIR}/trajectory_1_vs_2
     -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_trajectories.cmake)
 set_tests_properties(trajectory_omp_1_vs_2_threads PROPERTIES
@@ -87,17 +82,16 @@ if(DEM_SERIAL_BUILD_DIR)
     COMMAND ${CMAKE_COMMAND}
       -DEXE_A=${DEM_SERIAL_BUILD_DIR}/tests/dem-trajectory -DENV_A=OMP_NUM_THREADS=1
       -DEXE_B=$<TARGET_FILE:dem_trajectory> -DENV_B=OMP_NUM_THREADS=2
-      -DCOMPARE=$<TARGET_FILE:dem_trajectory_compare> -DTOL=${DEM_TRAJECTORY_TOL}
+      -DCOMPARE=$<TARGET_FILE:dem_trajectory_compare> -DTOL=0
       -DOUT=${CMAKE_CURRENT_BINARY_DIR}/trajectory_serial_vs_this
       -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_trajectories.cmake)
   set_tests_properties(trajectory_serial_vs_this_build PROPERTIES
     ENVIRONMENT "OMP_WAIT_POLICY=passive" TIMEOUT 120)
 endif()
 
-# Determinism: the same executable on the same thread count gives the same bits run to
-# run (tolerance 0). On Serial this is the whole claim; on OpenMP it holds because every
-# reduction splits its range statically by thread count (no atomics in the sums), so
-# only a change of thread count or backend changes the summation order (bounded above).
+# Determinism: the same executable gives the same bits run to run (tolerance 0): no
+# atomics in the sums, and the dynamic schedule of the force passes does not change the
+# order in which their block sums are added.
 foreach(threads 1 2)
   add_test(NAME trajectory_omp_${threads}_threads_run_to_run
     COMMAND ${CMAKE_COMMAND}

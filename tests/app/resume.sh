@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Interrupted runs lose nothing: a run killed with SIGKILL during loading, and one
-# stopped with SIGTERM during compression, resumed with --resume on the same build and
-# thread count, write a timeseries.csv and snapshots identical (byte for byte) to the
-# uninterrupted run's. A corrupted or truncated checkpoint is refused (exit 2) and
-# leaves the folder as it was.
+# stopped with SIGTERM during compression, resumed with --resume (the latter on another
+# thread count), write a timeseries.csv and snapshots identical (byte for byte) to the
+# uninterrupted run's, as does the same run on one thread instead of two. A corrupted or
+# truncated checkpoint is refused (exit 2) and leaves the folder as it was.
 #   resume.sh DEM_BIAXIAL WORKDIR
 set -euo pipefail
 exe=$1 work=$2
@@ -50,6 +50,8 @@ start_and_wait() {
 
 "$exe" scene.toml -o full --threads 2 --no-figures 2> full.log
 total=$(rows full biaxial)
+"$exe" scene.toml -o one --threads 1 --no-figures 2> one.log
+same_results one
 
 # 1. SIGKILL in the middle of loading: no chance to clean up.
 start_and_wait killed biaxial 30
@@ -66,7 +68,7 @@ rc=0; wait "$pid" || rc=$?
 [ "$rc" -eq 143 ] || fail "SIGTERM: exit status $rc, expected 143"
 grep -q "resume with: dem-biaxial --resume stopped" stopped.log || fail "SIGTERM: no resume hint in: $(tail -n 2 stopped.log)"
 echo "stopped: $(tail -n 1 stopped.log)"
-"$exe" --resume stopped --threads 2 --no-figures 2> stopped-resume.log || fail "resume after SIGTERM: $(tail -n 3 stopped-resume.log)"
+"$exe" --resume stopped --threads 1 --no-figures 2> stopped-resume.log || fail "resume after SIGTERM: $(tail -n 3 stopped-resume.log)"
 same_results stopped
 
 # 3. Damaged checkpoints are refused and change nothing.
