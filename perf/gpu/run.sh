@@ -11,10 +11,16 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 : "${KOKKOS_SRC:?set KOKKOS_SRC to a Kokkos 4.x source tree}"
 arch=${CUDA_ARCH:-HOPPER90}
+# nvcc_wrapper compiles for its default_arch (sm_70, gone from CUDA 13) wherever no -arch
+# is given, CMake's and Kokkos's compiler checks included: a copy with this arch instead.
+sm=sm_${arch//[!0-9]/}
+mkdir -p build
+wrapper=$PWD/build/nvcc_wrapper_$sm
+sed "s/^default_arch=.*/default_arch=\"$sm\"/" "$KOKKOS_SRC/bin/nvcc_wrapper" >"$wrapper" && chmod +x "$wrapper"
 bash perf/gpu/patch_kokkos_cuda13.sh "$KOKKOS_SRC"
 bash scripts/build openmp                       # reference build and the benchmark state
 cmake -S . -B build/cuda -G Ninja -DCMAKE_BUILD_TYPE=Release -DDEM_KOKKOS_SOURCE="$KOKKOS_SRC" \
-  -DDEM_BACKEND=CUDA -DKokkos_ARCH_${arch}=ON -DCMAKE_CXX_COMPILER="$KOKKOS_SRC/bin/nvcc_wrapper" \
+  -DDEM_BACKEND=CUDA -DKokkos_ARCH_${arch}=ON -DCMAKE_CXX_COMPILER="$wrapper" \
   >build/cuda.configure.log 2>&1 || { tail -n 40 build/cuda.configure.log; exit 1; }
 cmake --build build/cuda -j "$(nproc)" --target dem_trajectory dem_bench dem_biaxial >build/cuda.build.log 2>&1 \
   || { tail -n 40 build/cuda.build.log; exit 1; }

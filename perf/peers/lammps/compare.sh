@@ -10,8 +10,11 @@
 # ratio is the median over the rounds of the ratio within a round (the two codes of a
 # round run seconds apart, so the slow load episodes of a shared machine hit both);
 # STEPS (LAMMPS steps per timed run, 3 runs, default 500), K (tiling
-# factor of the 2,500-disk state: 1, 3, 6 or 12; default 3), PIN=1 (pin both codes with
-# taskset to CPU 0 for the 1-way runs and CPUs 0,1 for the 2-way runs).
+# factor of the 2,500-disk state: 1, 3, 6 or 12; default 3), PIN (default 1: both codes
+# pinned with taskset to the same CPUs, CPU 0 for the 1-way runs and CPUs 0,1 for the
+# 2-way runs; the development machine's two vCPUs run at persistently different speeds,
+# 1.3x apart, so unpinned 1-way runs timed whichever CPU each process landed on; PIN=0
+# leaves placement to the OS; PIN_CPU sets the 1-way runs' CPU).
 # Installs Debian's lammps with apt-get if it is missing, makes the benchmark state if
 # it is missing, and builds the openmp preset only if dem-bench is missing.
 set -euo pipefail
@@ -61,7 +64,7 @@ N=$("$PY" -c 'import json,sys; print(json.load(open(sys.argv[1]))["n"])' "$work/
 
 pin() {  # pin <ncpu> cmd...: optional taskset
   local n=$1; shift
-  if [ "${PIN:-0}" = 1 ]; then taskset -c "$( [ "$n" = 1 ] && echo 0 || echo 0-$((n - 1)) )" "$@"; else "$@"; fi
+  if [ "${PIN:-1}" = 1 ]; then taskset -c "$( [ "$n" = 1 ] && echo "${PIN_CPU:-0}" || echo 0-$((n - 1)) )" "$@"; else "$@"; fi
 }
 run_ours() {  # threads round
   local t=$1 f="$work/ours_$1_r$2.json"
