@@ -134,7 +134,7 @@ Simulation packing_chain(const std::vector<double>& kappas, F&& on_level, double
     // Up to three attempts: a rattler (no contacts, so no damper) that the re-settling set
     // moving loses its energy only in rare collisions, so kinetic / elastic energy
     // (elastic ~ 1 / kappa) decays over many more steps than the contact network needs,
-    // and how many depends on round-off (thread count). Stopping the particles once more
+    // and how many depends on round-off (any change of arithmetic or summation order). Stopping the particles once more
     // leaves the network's equilibrium, which is what is measured.
     for (int attempt = 0; attempt < 3; ++attempt) {
       quench(sim);
