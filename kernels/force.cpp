@@ -41,7 +41,7 @@ int lookahead(const NeighborList& nl, int n) {
 
 // Pass 1 over the pairs: contact law, history update, contact stress; fij(k) is the
 // force on pair_j(k). Blocks of kLoopBlock pairs: on the host each block is one SIMD loop
-// (the law is branch-free) whose per-pair stress terms are then summed in list order;
+// (the law is branch-free) whose per-pair stress terms are then summed by lane_sum;
 // block_reduce adds the blocks' sums in block order (whatever the thread count).
 template <class M>
 PairSums pair_pass(const ContactParams& c, Particles& p, NeighborList& nl, const Cell& cell, real dt) {
@@ -98,9 +98,10 @@ PairSums pair_pass(const ContactParams& c, Particles& p, NeighborList& nl, const
       fel[q] = f.fel;
       flags[q] = int(f.touching) | int(f.cohesive) << 1 | int(was_cohesive & !f.cohesive) << 2;
     }
+    acc.st[0] += lane_sum<B>(st0, nk); acc.st[1] += lane_sum<B>(st1, nk);
+    acc.st[2] += lane_sum<B>(st2, nk); acc.st[3] += lane_sum<B>(st3, nk);
+    acc.fn += lane_sum<B>(fel, nk);
     for (int q = 0; q < nk; ++q) {
-      acc.st[0] += st0[q]; acc.st[1] += st1[q]; acc.st[2] += st2[q]; acc.st[3] += st3[q];
-      acc.fn += fel[q];
       acc.contacts += flags[q] & 1; acc.cohesive += (flags[q] >> 1) & 1; acc.broken += (flags[q] >> 2) & 1;
     }
   });
@@ -154,7 +155,7 @@ GatherSums gather_pass(const char* name, Particles& p, const NeighborList& nl, c
       fo(i, 0) = fx; fo(i, 1) = fy;
       tq[i] = with_torque ? -rr[i] * ftsum : real(0);
     }
-    // Kinetic stress terms as one SIMD loop, summed in particle order.
+    // Kinetic stress terms as one SIMD loop, summed by lane_sum.
     real k0[B], k1[B], k2[B], k3[B];
     DEM_SIMD
     for (int q = 0; q < ni; ++q) {
@@ -164,9 +165,7 @@ GatherSums gather_pass(const char* name, Particles& p, const NeighborList& nl, c
       k2[q] = mm[i] * vr.y * vr.x; k3[q] = mm[i] * vr.y * vr.y;
     }
     real* km = acc.kinetic.m;
-    real a0 = km[0], a1 = km[1], a2 = km[2], a3 = km[3];
-    for (int q = 0; q < ni; ++q) { a0 += k0[q]; a1 += k1[q]; a2 += k2[q]; a3 += k3[q]; }
-    km[0] = a0; km[1] = a1; km[2] = a2; km[3] = a3;
+    km[0] += lane_sum<B>(k0, ni); km[1] += lane_sum<B>(k1, ni); km[2] += lane_sum<B>(k2, ni); km[3] += lane_sum<B>(k3, ni);
     acc.d2max = dem::max(acc.d2max, after.block(i0, ni));
   });
 }

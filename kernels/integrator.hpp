@@ -7,6 +7,7 @@
 // Velocity Verlet: kick-drift before the force evaluation, kick after it.
 #pragma once
 #include "cell.hpp"
+#include "block_reduce.hpp"
 #include "particles.hpp"
 
 namespace dem {
@@ -87,9 +88,7 @@ struct ParticlePredictor {
         }
       }
     }
-    real m = 0;
-    for (int q = 0; q < ni; ++q) m = dem::max(m, u2[q]);
-    return m;
+    return lane_max<kLoopBlock>(u2, ni);
   }
 };
 

@@ -745,6 +745,10 @@ LoadingRun biaxial_loading(double inertial_number, double strain) {
   sim.make_contacts_cohesive();
   sim.initialize();
   settle(sim, 1.0, 60000);
+  // Loading starts from the equilibrium at rest: settle() stops at kinetic / elastic
+  // < 1e-5, which a rattler's leftover motion can nearly use up, and that is not what
+  // the loading criteria measure.
+  quench(sim);
   const double h11_0 = sim.cell.h.xx;
   stress_control(sim, 1.0, 0.002, 0.0);
   sim.cell.mode[0] = Control::Strain;
