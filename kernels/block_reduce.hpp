@@ -46,33 +46,27 @@ T ordered_sum(const char* name, int n, const F& f) {
   });
 }
 
-// Sum of x[0 .. n-1], n <= B, in a fixed order that a host compiler vectorises: L
-// interleaved partial sums (x[n .. B-1] are zeroed for it), then a fixed tree. Summed
-// one by one, a block's terms make one chain of dependent additions.
-template <int B>
-KOKKOS_INLINE_FUNCTION real lane_sum(real* x, int n) {
+// op folded over 0 and x[0 .. n-1], n <= B, in a fixed order that a host compiler
+// vectorises: L interleaved partial results from 0 (x[n .. B-1] are zeroed for it), then
+// a fixed tree. Folded one by one, a block's terms make one chain of dependent operations.
+template <int B, class Op>
+KOKKOS_INLINE_FUNCTION real lane_fold(real* x, int n, Op op) {
   constexpr int L = B % 8 == 0 ? 8 : 1;
   for (int q = n; q < B; ++q) x[q] = 0;
   real l[L] = {};
   for (int g = 0; g < B; g += L)
-    for (int q = 0; q < L; ++q) l[q] += x[g + q];
-  if constexpr (L == 8) return ((l[0] + l[1]) + (l[2] + l[3])) + ((l[4] + l[5]) + (l[6] + l[7]));
+    for (int q = 0; q < L; ++q) l[q] = op(l[q], x[g + q]);
+  if constexpr (L == 8) return op(op(op(l[0], l[1]), op(l[2], l[3])), op(op(l[4], l[5]), op(l[6], l[7])));
   else return l[0];
 }
-
-// The largest of 0 and x[0 .. n-1], n <= B, the same way (NaNs are skipped, as by a
-// running dem::max from 0).
-template <int B>
-KOKKOS_INLINE_FUNCTION real lane_max(real* x, int n) {
-  constexpr int L = B % 8 == 0 ? 8 : 1;
-  for (int q = n; q < B; ++q) x[q] = 0;
-  real l[L] = {};
-  for (int g = 0; g < B; g += L)
-    for (int q = 0; q < L; ++q) l[q] = dem::max(l[q], x[g + q]);
-  real m = 0;
-  for (int q = 0; q < L; ++q) m = dem::max(m, l[q]);
-  return m;
-}
+struct Plus {
+  KOKKOS_INLINE_FUNCTION real operator()(real a, real b) const { return a + b; }
+};
+struct Larger {  // NaNs are skipped, as by a running dem::max from 0
+  KOKKOS_INLINE_FUNCTION real operator()(real a, real b) const { return dem::max(a, b); }
+};
+template <int B> KOKKOS_INLINE_FUNCTION real lane_sum(real* x, int n) { return lane_fold<B>(x, n, Plus{}); }
+template <int B> KOKKOS_INLINE_FUNCTION real lane_max(real* x, int n) { return lane_fold<B>(x, n, Larger{}); }
 
 // N sums at once, for ordered_sum.
 template <int N>
