@@ -3,6 +3,7 @@
 // dynamically (a core slowed by another tenant takes fewer of them), and each block's
 // partial sum is kept and added in block order. On a device: Kokkos's parallel_reduce.
 #pragma once
+#include <algorithm>
 #include <vector>
 
 #include "types.hpp"
@@ -24,10 +25,14 @@ T block_reduce(const char* name, int nb, const F& f) {
       part[blk] = acc;
     };
     // One thread: the static schedule (no work-sharing cost); the result is the same.
-    if (ExecSpace().concurrency() == 1)
+    const int threads = ExecSpace().concurrency();
+    // About 32 chunks a thread: handing out a chunk costs about 45 ns (Kokkos 3.4's
+    // OpenMP backend), and the last chunk is the most a thread can be left waiting for.
+    const int chunk = std::max(4, nb / (32 * threads));
+    if (threads == 1)
       Kokkos::parallel_for(name, Kokkos::RangePolicy<ExecSpace>(0, nb), one);
     else
-      Kokkos::parallel_for(name, Kokkos::RangePolicy<ExecSpace, Kokkos::Schedule<Kokkos::Dynamic>>(0, nb, Kokkos::ChunkSize(4)), one);
+      Kokkos::parallel_for(name, Kokkos::RangePolicy<ExecSpace, Kokkos::Schedule<Kokkos::Dynamic>>(0, nb, Kokkos::ChunkSize(chunk)), one);
     Kokkos::fence();
     for (int b = 0; b < nb; ++b) total += part[b];
   } else {
