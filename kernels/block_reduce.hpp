@@ -24,15 +24,15 @@ T block_reduce(const char* name, int nb, const F& f) {
       f(blk, acc);
       part[blk] = acc;
     };
-    // One thread: the static schedule (no work-sharing cost); the result is the same.
     const int threads = ExecSpace().concurrency();
-    // About 32 chunks a thread: handing out a chunk costs about 45 ns (Kokkos 3.4's
-    // OpenMP backend), and the last chunk is the most a thread can be left waiting for.
-    const int chunk = std::max(4, nb / (32 * threads));
-    if (threads == 1)
+    if (threads == 1) {  // the static schedule (no work-sharing cost); the result is the same
       Kokkos::parallel_for(name, Kokkos::RangePolicy<ExecSpace>(0, nb), one);
-    else
+    } else {
+      // About 32 chunks a thread: handing out a chunk costs about 45 ns (Kokkos 3.4's
+      // OpenMP backend), and the last chunk is the most a thread can be left waiting for.
+      const int chunk = std::max(4, nb / (32 * threads));
       Kokkos::parallel_for(name, Kokkos::RangePolicy<ExecSpace, Kokkos::Schedule<Kokkos::Dynamic>>(0, nb, Kokkos::ChunkSize(chunk)), one);
+    }
     Kokkos::fence();
     for (int b = 0; b < nb; ++b) total += part[b];
   } else {

@@ -22,9 +22,10 @@ min_time = os.environ.get("MIN_TIME", "0.5")
 env = dict(os.environ, OMP_NUM_THREADS=threads, OMP_PROC_BIND="false")
 state = os.environ.get("DEM_BENCH_STATE", "build/perf-state/state/iso")
 states = {A: os.environ.get("DEM_BENCH_STATE_A", state), B: os.environ.get("DEM_BENCH_STATE_B", state)}
-# The two vCPUs of the development machine run at persistently different speeds (CPU 0
-# 1.3x slower than CPU 1 on 2026-12-14): one-thread runs are pinned to one CPU (PIN_CPU,
-# default the last), or each process would land on either and time that, not the code.
+# The two vCPUs of the development machine run at different speeds (CPU 0 1.3x slower
+# than CPU 1 for hours on 2026-12-14; on 2026-12-15 either was the slow one at times):
+# one-thread runs are pinned to one CPU (PIN_CPU, default the last), or each process
+# would land on either and time that, not the code.
 pin = ["taskset", "-c", os.environ.get("PIN_CPU", str(os.cpu_count() - 1))] if threads == "1" else []
 res = {A: {}, B: {}}
 load = [os.getloadavg()[0]]

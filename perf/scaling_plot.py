@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Table and plot of perf/scaling.sh's runs.
 
-Usage: python3 perf/scaling_plot.py RUN_DIR OUT.png [LAMMPS_DIR]
+Usage: /usr/bin/python3 perf/scaling_plot.py RUN_DIR OUT.png [LAMMPS_DIR]
+(Debian's python3, for its python3-matplotlib.)
 RUN_DIR holds <preset>_<config>_r<round>.json (Google Benchmark output of BM_BiaxialStep);
 LAMMPS_DIR, if given, the JSON files of perf/peers/lammps/compare.sh (any N). Prints a
 Markdown table of nanoseconds per particle-step (median over the rounds), the ratio

@@ -12,8 +12,8 @@
 # STEPS (LAMMPS steps per timed run, 3 runs, default 500), K (tiling
 # factor of the 2,500-disk state: 1, 3, 6 or 12; default 3), PIN (default 1: both codes
 # pinned with taskset to the same CPUs, CPU 0 for the 1-way runs and CPUs 0,1 for the
-# 2-way runs; the development machine's two vCPUs run at persistently different speeds,
-# 1.3x apart, so unpinned 1-way runs timed whichever CPU each process landed on; PIN=0
+# 2-way runs; the development machine's two vCPUs run at different speeds, up to 1.3x
+# apart, so unpinned 1-way runs timed whichever CPU each process landed on; PIN=0
 # leaves placement to the OS; PIN_CPU sets the 1-way runs' CPU).
 # Installs Debian's lammps with apt-get if it is missing, makes the benchmark state if
 # it is missing, and builds the openmp preset only if dem-bench is missing.
