@@ -11,6 +11,7 @@ set(DEM_TEST_SOURCES
   test_neighbor_list.cpp
   test_stress.cpp
   test_integrator_order.cpp
+  test_block_reduce.cpp
 )
 add_executable(dem_physics_tests ${DEM_TEST_SOURCES})
 target_link_libraries(dem_physics_tests PRIVATE dem_kernels GTest::gtest)
