@@ -16,6 +16,16 @@ namespace {
 // Terms whose sum depends on the order of addition (magnitudes 1e-8 .. 1e8).
 real term(int i) { return real(std::pow(10.0, (i * 7919) % 17 - 8) * ((i % 3) - 1.0)); }
 
+// Outside the test body: a CUDA extended lambda cannot live in a gtest TestBody.
+real block_sum(const View1<real>& x, int n) {
+  constexpr int B = kLoopBlock;
+  return block_reduce<Sums<1>>("test::block_reduce", (n + B - 1) / B, KOKKOS_LAMBDA(int b, Sums<1>& acc) {
+    real s = 0;
+    for (int i = b * B; i < dem::min(n, b * B + B); ++i) s += x(i);
+    acc.v[0] += s;
+  }).v[0];
+}
+
 TEST(BlockReduce, SumInBlockOrderWhateverTheSplit) {
   constexpr int B = kLoopBlock;
   const int n = 100 * B + 17, nb = (n + B - 1) / B;
@@ -32,11 +42,7 @@ TEST(BlockReduce, SumInBlockOrderWhateverTheSplit) {
   }
   constexpr bool host = Kokkos::SpaceAccessibility<Kokkos::HostSpace, MemSpace>::accessible;
   for (int call = 0; call < 200; ++call) {  // the split is learned and moves over the calls
-    const real got = block_reduce<Sums<1>>("test::block_reduce", nb, KOKKOS_LAMBDA(int b, Sums<1>& acc) {
-      real s = 0;
-      for (int i = b * B; i < dem::min(n, b * B + B); ++i) s += x(i);
-      acc.v[0] += s;
-    }).v[0];
+    const real got = block_sum(x, n);
     if (host) ASSERT_EQ(got, ref) << "call " << call;
     else ASSERT_NEAR(got, ref, 1e-6 * magnitude) << "call " << call;  // a device's own reduction order
   }
