@@ -1,9 +1,10 @@
 // block_reduce: on the host its sum is the sum in block order, bit for bit, whatever
-// split of the blocks between the threads the call gets (the split follows the threads' measured
-// speeds and so changes from call to call); and the split itself: shares in proportion
-// to the measured rates, none starved, one slow call damped.
+// split of the blocks between the threads a call gets (the split follows the threads'
+// measured speeds, so it moves from call to call); and the split itself: shares in
+// proportion to the measured rates, none starved, one slow call damped.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
