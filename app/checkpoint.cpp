@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -91,7 +92,7 @@ void put_simulation(Records& r, const dem::Simulation& sim, const RunFrame& fram
   put_view(r, "p.s_ref", p.s_ref); put_view(r, "p.image", p.image);
   put_view(r, "p.theta", p.theta); put_view(r, "p.omega", p.omega);
   put_view(r, "p.alpha", p.alpha); put_view(r, "p.alpha3", p.alpha3);
-  put_view(r, "p.radius", p.radius); put_view(r, "p.mass", p.mass); put_view(r, "p.inertia", p.inertia);
+  put_view(r, "p.radius", p.radius); r.put_scalar("p.density", p.material.rho);
   put_view(r, "p.force", p.force); put_view(r, "p.torque", p.torque); put_view(r, "p.gid", p.gid);
 
   const auto& nl = sim.nl;
@@ -164,8 +165,9 @@ void get_simulation(const Records& r, dem::Simulation& out, RunFrame& frame_out)
   p.s_ref = get_view<View2<real>>(r, "p.s_ref", n); p.image = get_view<View2<int>>(r, "p.image", n);
   p.theta = get_view<View1<real>>(r, "p.theta", n); p.omega = get_view<View1<real>>(r, "p.omega", n);
   p.alpha = get_view<View1<real>>(r, "p.alpha", n); p.alpha3 = get_view<View1<real>>(r, "p.alpha3", n);
-  p.radius = get_view<View1<real>>(r, "p.radius", n); p.mass = get_view<View1<real>>(r, "p.mass", n);
-  p.inertia = get_view<View1<real>>(r, "p.inertia", n);
+  p.radius = get_view<View1<real>>(r, "p.radius", n);
+  p.material.rho = r.scalar<real>("p.density");
+  if (!(p.material.rho > 0) || !std::isfinite(double(p.material.rho))) r.fail("record 'p.density' out of range");
   p.force = get_view<View2<real>>(r, "p.force", n); p.torque = get_view<View1<real>>(r, "p.torque", n);
   p.gid = to_view<View1<int>>(gid, "gid", n);
 

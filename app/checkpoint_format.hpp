@@ -19,7 +19,7 @@
 
 namespace app::ckpt {
 
-constexpr uint32_t kVersion = 1;
+constexpr uint32_t kVersion = 2;  // 2: p.density replaces p.mass and p.inertia
 constexpr size_t kHeaderBytes = 8 + 4 + 4 + 8 + 8;
 
 struct CheckpointError : std::runtime_error {

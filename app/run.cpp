@@ -34,8 +34,10 @@ namespace {
 // Summed in a fixed order: the cell's mass is set from the total mass, so the dynamics
 // must not depend on how the threads split the sum.
 double total_mass(const dem::Particles& p) {
-  auto mass = p.mass;
-  return dem::ordered_sum<double>("dem::total_mass", p.n, KOKKOS_LAMBDA(int i, double& acc) { acc += mass(i); });
+  auto rad = p.radius;
+  const dem::DiskMaterial mat = p.material;
+  return dem::ordered_sum<double>("dem::total_mass", p.n,
+                                  KOKKOS_LAMBDA(int i, double& acc) { acc += mat.mass(rad(i)); });
 }
 double solid_area(const dem::Particles& p) {
   auto rad = p.radius;
@@ -138,7 +140,6 @@ class Runner {
     }
     Kokkos::deep_copy(sim_.p.s, s);
     Kokkos::deep_copy(sim_.p.radius, rad);
-    dem::set_disk_masses(sim_.p, 1);
     sim_.cell.h = {real(nx * pitch), 0, 0, real(ny * pitch)};
     // The compressed cell must stay wider than two neighbour cutoffs.
     double as = 0;
@@ -264,10 +265,11 @@ class Runner {
     const int n = sim_.p.n;
     std::vector<double> vel(size_t(2 * n));
     double mx = 0, my = 0, msum = 0;
-    auto m = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim_.p.mass);
+    auto rad = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim_.p.radius);
     for (int i = 0; i < n; ++i) {
+      const double m = sim_.p.material.mass(rad(i));
       vel[2 * i] = G(rng); vel[2 * i + 1] = G(rng);
-      mx += m(i) * vel[2 * i]; my += m(i) * vel[2 * i + 1]; msum += m(i);
+      mx += m * vel[2 * i]; my += m * vel[2 * i + 1]; msum += m;
     }
     double v2 = 0;
     for (int i = 0; i < n; ++i) {

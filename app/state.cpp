@@ -155,7 +155,6 @@ void read_state(const std::string& dir, dem::Simulation& sim, RunFrame& frame) {
   Kokkos::deep_copy(p.image, img); Kokkos::deep_copy(p.theta, th); Kokkos::deep_copy(p.omega, om);
   Kokkos::deep_copy(p.alpha, al); Kokkos::deep_copy(p.alpha3, al3); Kokkos::deep_copy(p.radius, r);
   Kokkos::deep_copy(p.gid, gid);
-  dem::set_disk_masses(p, 1);
   sim.cell.h = mat2(meta.h); sim.cell.hd = mat2(meta.hd); sim.cell.hdd = mat2(meta.hdd);
   sim.cell.hddd = mat2(meta.hddd); frame.h_ref = mat2(meta.h_ref);
   frame.stage = meta.stage;

@@ -21,14 +21,15 @@ KOKKOS_INLINE_FUNCTION real pair_overlap(int k, const View1<int>& pi, const View
 Energies energies(const Particles& p, const NeighborList& nl, const Cell& cell, const ContactParams& c) {
   Energies e;
   const Mat2 h = cell.h;
-  auto v = p.v; auto m = p.mass; auto J = p.inertia; auto om = p.omega;
+  auto v = p.v; auto r = p.radius; auto om = p.omega;
+  const DiskMaterial mat = p.material;
   const auto kin = ordered_sum<Sums<2>>("dem::kinetic_energy", p.n, KOKKOS_LAMBDA(int i, Sums<2>& acc) {
     const Vec2 vr = h * Vec2{v(i, 0), v(i, 1)};
-    acc.v[0] += real(0.5) * m(i) * dot(vr, vr);
-    acc.v[1] += real(0.5) * J(i) * om(i) * om(i);
+    acc.v[0] += real(0.5) * mat.mass(r(i)) * dot(vr, vr);
+    acc.v[1] += real(0.5) * mat.inertia(r(i)) * om(i) * om(i);
   });
   e.kinetic_translation = kin.v[0]; e.kinetic_rotation = kin.v[1];
-  auto pi = nl.pair_i; auto pj = nl.pair_j; auto s = p.s; auto r = p.radius; auto ft = nl.ft;
+  auto pi = nl.pair_i; auto pj = nl.pair_j; auto s = p.s; auto ft = nl.ft;
   const real kn = c.kn, kt = c.kt;
   e.elastic = ordered_sum<real>("dem::elastic_energy", nl.n_pairs, KOKKOS_LAMBDA(int k, real& el) {
     const real d = pair_overlap(k, pi, pj, s, r, h);

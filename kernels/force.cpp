@@ -46,7 +46,8 @@ int lookahead(const NeighborList& nl, int n) {
 template <class M>
 PairSums pair_pass(const ContactParams& c, Particles& p, NeighborList& nl, const Cell& cell, real dt) {
   const Mat2 h = cell.h, hd = cell.hd;
-  auto s_ = p.s; auto v_ = p.v; auto r_ = p.radius; auto m_ = p.mass; auto omega_ = p.omega;
+  auto s_ = p.s; auto v_ = p.v; auto r_ = p.radius; auto omega_ = p.omega;
+  const DiskMaterial mat_ = p.material;
   auto pi_ = nl.pair_i; auto pj_ = nl.pair_j; auto ft_ = nl.ft; auto coh_ = nl.cohesive;
   auto touching_ = nl.touching; auto fij_ = nl.fij;
   const int np = nl.n_pairs, n = p.n;
@@ -59,13 +60,14 @@ PairSums pair_pass(const ContactParams& c, Particles& p, NeighborList& nl, const
     real st0[B], st1[B], st2[B], st3[B], fel[B];
     int flags[B];  // bit 0: touching, 1: cohesive, 2: bond broken
     const auto s = raw(s_), v = raw(v_), fij = raw(fij_);
-    const real *r = raw(r_), *m = raw(m_), *omega = raw(omega_);
+    const real *r = raw(r_), *omega = raw(omega_);
     const int *pi = raw(pi_), *pj = raw(pj_);
     real* ft = raw(ft_);
     int *coh = raw(coh_), *touching = raw(touching_);
     // Everything the loop reads as locals (pointers, parameters), so that the compiler
     // sees loop invariants and vectorises.
     const ContactParams cp = c;
+    const DiskMaterial mat = mat_;
     const Mat2 hl = h, hdl = hd;
     const real dtl = dt;
     // The second members run up to `ahead` past the first ones, in an order the hardware
@@ -73,7 +75,7 @@ PairSums pair_pass(const ContactParams& c, Particles& p, NeighborList& nl, const
     if (B > 1) {
       const int lo = pi[k0] + ahead, hi = dem::min(p_n - 1, pi[k0 + nk - 1] + ahead);
       for (int a = lo; a <= hi; a += 4) { DEM_PREFETCH(&s(a, 0)); DEM_PREFETCH(&v(a, 0)); }
-      for (int a = lo; a <= hi; a += 8) { DEM_PREFETCH(r + a); DEM_PREFETCH(m + a); DEM_PREFETCH(omega + a); }
+      for (int a = lo; a <= hi; a += 8) { DEM_PREFETCH(r + a); DEM_PREFETCH(omega + a); }
     }
     DEM_SIMD
     for (int q = 0; q < nk; ++q) {
@@ -84,7 +86,8 @@ PairSums pair_pass(const ContactParams& c, Particles& p, NeighborList& nl, const
       kin.l = hl * ds;
       kin.ldot = hdl * ds + hl * Vec2{v(j, 0) - v(i, 0), v(j, 1) - v(i, 1)};
       kin.wr = M::rotation ? omega[i] * r[i] + omega[j] * r[j] : real(0);
-      const real meff = M::damping ? m[i] * m[j] / (m[i] + m[j]) : real(0);
+      const real mi = mat.mass(r[i]), mj = mat.mass(r[j]);
+      const real meff = M::damping ? mi * mj / (mi + mj) : real(0);
       const bool was_cohesive = M::cohesion & (coh[k] != 0);
       const PairForce f = contact_force<M>(cp, kin, r[i] + r[j], meff, M::friction ? ft[k] : real(0),
                                            was_cohesive, dtl);
@@ -130,7 +133,8 @@ template <class M, class After>
 GatherSums gather_pass(const char* name, Particles& p, const NeighborList& nl, const Cell& cell, const After& after) {
   const Mat2 h = cell.h;
   auto offs = nl.offsets; auto toffs = nl.t_offsets; auto tp = nl.t_pairs; auto fij = nl.fij; auto ft = nl.ft;
-  auto r = p.radius; auto v = p.v; auto m = p.mass; auto force = p.force; auto torque = p.torque;
+  auto r = p.radius; auto v = p.v; auto force = p.force; auto torque = p.torque;
+  const DiskMaterial mat = p.material;
   constexpr bool with_torque = M::friction && M::rotation;
   const int n = p.n;
   constexpr int B = kLoopBlock;
@@ -138,7 +142,7 @@ GatherSums gather_pass(const char* name, Particles& p, const NeighborList& nl, c
     const int i0 = blk * B, ni = dem::min(B, n - i0);
     const int *of = raw(offs), *tof = raw(toffs), *tpp = raw(tp);
     const auto fj = raw(fij), vv = raw(v), fo = raw(force);
-    const real *fts = raw(ft), *rr = raw(r), *mm = raw(m);
+    const real *fts = raw(ft), *rr = raw(r);
     real* tq = raw(torque);
     const Mat2 hl = h;
     for (int i = i0; i < i0 + ni; ++i) {
@@ -161,8 +165,9 @@ GatherSums gather_pass(const char* name, Particles& p, const NeighborList& nl, c
     for (int q = 0; q < ni; ++q) {
       const int i = i0 + q;
       const Vec2 vr = hl * Vec2{vv(i, 0), vv(i, 1)};
-      k0[q] = mm[i] * vr.x * vr.x; k1[q] = mm[i] * vr.x * vr.y;
-      k2[q] = mm[i] * vr.y * vr.x; k3[q] = mm[i] * vr.y * vr.y;
+      const real m = mat.mass(rr[i]);
+      k0[q] = m * vr.x * vr.x; k1[q] = m * vr.x * vr.y;
+      k2[q] = m * vr.y * vr.x; k3[q] = m * vr.y * vr.y;
     }
     real* km = acc.kinetic.m;
     km[0] += lane_sum<B>(k0, ni); km[1] += lane_sum<B>(k1, ni); km[2] += lane_sum<B>(k2, ni); km[3] += lane_sum<B>(k3, ni);

@@ -41,7 +41,7 @@ ParticlePredictor::ParticlePredictor(Integrator scheme, const Particles& p, real
 ParticleCorrector::ParticleCorrector(Integrator scheme, const Particles& p, const Cell& cell, real dt_, bool rotation_)
     : gear(scheme == Integrator::Gear), rotation(rotation_), dt(dt_), hi(cell.h.inverse()),
       s(p.s), v(p.v), a(p.a), b(p.b), f(p.force), th(p.theta), om(p.omega), al(p.alpha), al3(p.alpha3),
-      tq(p.torque), m(p.mass), J(p.inertia) {}
+      tq(p.torque), r(p.radius), mat(p.material) {}
 
 void advance_cell(Integrator scheme, Cell& c, real dt) {
   c.apply_rates();

@@ -99,37 +99,39 @@ struct ParticleCorrector {
   real dt;
   Mat2 hi;  // h^-1 of the cell the forces were evaluated in
   View2<real> s, v, a, b, f;
-  View1<real> th, om, al, al3, tq, m, J;
+  View1<real> th, om, al, al3, tq, r;
+  DiskMaterial mat;
   ParticleCorrector(Integrator scheme, const Particles& p, const Cell& cell, real dt, bool rotation);
 
   KOKKOS_INLINE_FUNCTION void block(int i0, int ni) const {
     const auto s_ = raw(s), v_ = raw(v), a_ = raw(a), b_ = raw(b), f_ = raw(f);
     real *th_ = raw(th), *om_ = raw(om), *al_ = raw(al), *al3_ = raw(al3);
-    const real *tq_ = raw(tq), *m_ = raw(m), *J_ = raw(J);
+    const real *tq_ = raw(tq), *r_ = raw(r);
+    const DiskMaterial matl = mat;
     const Mat2 hil = hi;
     const real dtl = dt;
     if (gear) {
       DEM_SIMD
       for (int i = i0; i < i0 + ni; ++i) {
-        const Vec2 acc = (real(1) / m_[i]) * (hil * Vec2{f_(i, 0), f_(i, 1)});
+        const Vec2 acc = (real(1) / matl.mass(r_[i])) * (hil * Vec2{f_(i, 0), f_(i, 1)});
         Gear::correct(s_(i, 0), v_(i, 0), a_(i, 0), b_(i, 0), acc.x, dtl);
         Gear::correct(s_(i, 1), v_(i, 1), a_(i, 1), b_(i, 1), acc.y, dtl);
       }
       if (rotation) {
         DEM_SIMD
-        for (int i = i0; i < i0 + ni; ++i) Gear::correct(th_[i], om_[i], al_[i], al3_[i], tq_[i] / J_[i], dtl);
+        for (int i = i0; i < i0 + ni; ++i) Gear::correct(th_[i], om_[i], al_[i], al3_[i], tq_[i] / matl.inertia(r_[i]), dtl);
       }
     } else {
       DEM_SIMD
       for (int i = i0; i < i0 + ni; ++i) {
-        const Vec2 acc = (real(1) / m_[i]) * (hil * Vec2{f_(i, 0), f_(i, 1)});
+        const Vec2 acc = (real(1) / matl.mass(r_[i])) * (hil * Vec2{f_(i, 0), f_(i, 1)});
         a_(i, 0) = acc.x; a_(i, 1) = acc.y;
         v_(i, 0) += dtl / 2 * acc.x; v_(i, 1) += dtl / 2 * acc.y;
       }
       if (rotation) {
         DEM_SIMD
         for (int i = i0; i < i0 + ni; ++i) {
-          al_[i] = tq_[i] / J_[i];
+          al_[i] = tq_[i] / matl.inertia(r_[i]);
           om_[i] += dtl / 2 * al_[i];
         }
       }

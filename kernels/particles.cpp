@@ -12,7 +12,7 @@ Particles::Particles(int n_)
     : n(n_),
       s("s", n_), v("v", n_), a("a", n_), b("b", n_), s_ref("s_ref", n_), image("image", n_),
       theta("theta", n_), omega("omega", n_), alpha("alpha", n_), alpha3("alpha3", n_),
-      radius("radius", n_), mass("mass", n_), inertia("inertia", n_),
+      radius("radius", n_),
       force("force", n_), torque("torque", n_), gid("gid", n_) {
   fill_identity(gid);
 }
@@ -41,18 +41,8 @@ void Particles::permute(const View1<int>& perm) {
   permute_view(s_ref, perm); permute_view(image, perm);
   permute_view(theta, perm); permute_view(omega, perm); permute_view(alpha, perm);
   permute_view(alpha3, perm);
-  permute_view(radius, perm); permute_view(mass, perm); permute_view(inertia, perm);
+  permute_view(radius, perm);
   permute_view(force, perm); permute_view(torque, perm); permute_view(gid, perm);
-}
-
-void set_disk_masses(Particles& p, real rho) {
-  auto r = p.radius; auto m = p.mass; auto J = p.inertia;
-  Kokkos::parallel_for("dem::disk_masses", Kokkos::RangePolicy<ExecSpace>(0, p.n),
-                       KOKKOS_LAMBDA(int i) {
-                         const real pi = real(3.14159265358979323846);
-                         m(i) = rho * pi * r(i) * r(i);
-                         J(i) = real(0.5) * m(i) * r(i) * r(i);
-                       });
 }
 
 }  // namespace dem

@@ -5,13 +5,23 @@
 
 namespace dem {
 
+// One material for all disks (SPEC): m = rho pi r^2, J = m r^2 / 2. Masses and inertias
+// are computed from the radius where they are needed, not stored: two arrays fewer for
+// every particle pass to stream.
+struct DiskMaterial {
+  real rho = 1;  // SPEC: unit density
+  KOKKOS_INLINE_FUNCTION real mass(real r) const { return rho * real(3.14159265358979323846) * r * r; }
+  KOKKOS_INLINE_FUNCTION real inertia(real r) const { return real(0.5) * mass(r) * r * r; }
+};
+
 struct Particles {
   int n = 0;
   View2<real> s, v, a, b;        // reduced position and its 1st..3rd time derivatives
   View2<real> s_ref;             // reduced position at the last neighbour rebuild
   View2<int> image;              // periodic image count: unwrapped s = s + image
   View1<real> theta, omega, alpha, alpha3;  // rotation and its derivatives
-  View1<real> radius, mass, inertia;
+  View1<real> radius;
+  DiskMaterial material;
   View2<real> force;             // real-space force
   View1<real> torque;
   View1<int> gid;                // global id, stable across re-sorting
@@ -25,8 +35,5 @@ struct Particles {
 
 // v(i) = i.
 void fill_identity(const View1<int>& v);
-
-// Disk of radius r in 2D: m = rho pi r^2, J = m r^2 / 2 (SPEC).
-void set_disk_masses(Particles& p, real rho);
 
 }  // namespace dem

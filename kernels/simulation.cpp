@@ -22,12 +22,13 @@ void Simulation::initialize() {
   if (!model.friction) Kokkos::deep_copy(nl.ft, real(0));
   if (!model.cohesion) Kokkos::deep_copy(nl.cohesive, 0);
   const Mat2 hi = cell.h.inverse();
-  auto a = p.a; auto f = p.force; auto m = p.mass; auto al = p.alpha; auto tq = p.torque; auto J = p.inertia;
+  auto a = p.a; auto f = p.force; auto r = p.radius; auto al = p.alpha; auto tq = p.torque;
+  const DiskMaterial mat = p.material;
   const bool rot = rotates();
   Kokkos::parallel_for("dem::initial_acceleration", Range(0, p.n), KOKKOS_LAMBDA(int i) {
-    const Vec2 acc = (real(1) / m(i)) * (hi * Vec2{f(i, 0), f(i, 1)});
+    const Vec2 acc = (real(1) / mat.mass(r(i))) * (hi * Vec2{f(i, 0), f(i, 1)});
     a(i, 0) = acc.x; a(i, 1) = acc.y;
-    al(i) = rot ? tq(i) / J(i) : real(0);
+    al(i) = rot ? tq(i) / mat.inertia(r(i)) : real(0);
   });
   cell.apply_rates();
   cell.hdd = cell.acceleration(last.stress());
@@ -65,12 +66,12 @@ int Simulation::make_contacts_cohesive() {
 }
 
 real Simulation::contact_time() const {
-  real mmin = 0;
-  auto m = p.mass;
-  Kokkos::parallel_reduce("dem::min_mass", Range(0, p.n), KOKKOS_LAMBDA(int i, real& acc) {
-    acc = dem::min(acc, m(i));
-  }, Kokkos::Min<real>(mmin));
-  return real(M_PI) * std::sqrt(mmin / 2 / contact.kn);
+  real rmin = 0;
+  auto r = p.radius;
+  Kokkos::parallel_reduce("dem::min_radius", Range(0, p.n), KOKKOS_LAMBDA(int i, real& acc) {
+    acc = dem::min(acc, r(i));
+  }, Kokkos::Min<real>(rmin));
+  return real(M_PI) * std::sqrt(p.material.mass(rmin) / 2 / contact.kn);
 }
 
 }  // namespace dem

@@ -27,7 +27,6 @@ void make_tiled(const std::string& checkpoint, int k, dem::Simulation& sim) {
       }
   Kokkos::deep_copy(sim.p.s, s);
   Kokkos::deep_copy(sim.p.radius, r);
-  dem::set_disk_masses(sim.p, 1);
   sim.cell = base.cell;
   sim.cell.h = real(k) * base.cell.h;
   sim.cell.hd = sim.cell.hdd = sim.cell.hddd = dem::Mat2{};
@@ -43,8 +42,7 @@ void make_tiled(const std::string& checkpoint, int k, dem::Simulation& sim) {
   c.rate.xx = real(-1e-4) * c.h.xx;
   c.sigma_ext = {1, 0, 0, 1};
   double m = 0;
-  auto mass = Kokkos::create_mirror_view_and_copy(H, sim.p.mass);
-  for (int i = 0; i < n; ++i) m += mass(i);
+  for (int i = 0; i < n; ++i) m += sim.p.material.mass(r(i));
   c.mass = real(0.01 * m);
   c.damping = 0;
   sim.initialize();

@@ -108,7 +108,7 @@ inline void set_disks(Particles& p, const Mat2& h, const std::vector<Disk>& d, d
   }
   Kokkos::deep_copy(p.s, s); Kokkos::deep_copy(p.v, v); Kokkos::deep_copy(p.radius, r);
   Kokkos::deep_copy(p.omega, om); Kokkos::deep_copy(p.gid, gid);
-  set_disk_masses(p, real(rho));
+  p.material.rho = real(rho);
 }
 
 inline Particles make_particles(const Mat2& h, const std::vector<Disk>& d, double rho = 1) {
@@ -144,8 +144,6 @@ inline Snapshot snapshot(const Particles& p, const Mat2& h) {
   auto f = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.force);
   auto im = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.image);
   auto r = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.radius);
-  auto m = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.mass);
-  auto J = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.inertia);
   auto th = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.theta);
   auto om = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.omega);
   auto tq = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.torque);
@@ -163,7 +161,7 @@ inline Snapshot snapshot(const Particles& p, const Mat2& h) {
     out.x[g] = h * out.s[g];
     out.f[g] = Vec2{f(i, 0), f(i, 1)};
     out.unwrapped[g] = Vec2{s(i, 0) + im(i, 0), s(i, 1) + im(i, 1)};
-    out.radius[g] = r(i); out.mass[g] = m(i); out.inertia[g] = J(i);
+    out.radius[g] = r(i); out.mass[g] = p.material.mass(r(i)); out.inertia[g] = p.material.inertia(r(i));
     out.theta[g] = th(i); out.omega[g] = om(i); out.torque[g] = tq(i);
   }
   return out;
@@ -257,12 +255,13 @@ inline void drift_positions(Particles& p, double dt) {
 // Total momentum sum m h v and sum |m h v| (fixed cell).
 inline std::pair<Vec2, double> momentum(const Particles& p, const Mat2& h) {
   auto v = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.v);
-  auto m = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.mass);
+  auto r = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.radius);
   double px = 0, py = 0, abs_sum = 0;
   for (int i = 0; i < p.n; ++i) {
     const Vec2 vr = h * Vec2{v(i, 0), v(i, 1)};
-    px += m(i) * vr.x; py += m(i) * vr.y;
-    abs_sum += m(i) * std::sqrt(double(vr.x) * vr.x + double(vr.y) * vr.y);
+    const double m = p.material.mass(r(i));
+    px += m * vr.x; py += m * vr.y;
+    abs_sum += m * std::sqrt(double(vr.x) * vr.x + double(vr.y) * vr.y);
   }
   return {vec(px, py), abs_sum};
 }

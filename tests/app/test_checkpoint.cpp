@@ -55,8 +55,10 @@ TEST(CheckpointFormat, OtherVersionRefusedByName) {
     app::ckpt::decode(b, "old.bin");
     FAIL() << "accepted";
   } catch (const CheckpointError& e) {
-    EXPECT_NE(std::string(e.what()).find("old.bin: checkpoint format version 2; this build reads version 1"),
-              std::string::npos) << e.what();
+    const auto v = app::ckpt::kVersion;
+    const std::string want = "old.bin: checkpoint format version " + std::to_string(v + 1) +
+                             "; this build reads version " + std::to_string(v) + " only";
+    EXPECT_NE(std::string(e.what()).find(want), std::string::npos) << e.what();
   }
 }
 
