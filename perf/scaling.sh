@@ -9,7 +9,7 @@
 #
 # Environment: ROUNDS (default 3), CPUS (the CPUs of the 1-thread runs, default all),
 # OUT (default build/perf-scaling). Builds the openmp and float presets and makes each
-# one's benchmark state (perf/state.toml) if missing.
+# one's benchmark state (perf/state.sh: perf/state.toml) if missing or stale.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 png=${1:-docs/performance-scaling.png}
@@ -23,21 +23,13 @@ log() { echo "[scaling] $*" >&2; }
 # The float preset is also the test suite's (without perf and app there): configure both on.
 bash scripts/build openmp
 DEM_TARGETS="dem-bench dem-biaxial" bash scripts/build float -DDEM_BUILD_PERF=ON -DDEM_BUILD_APP=ON
-state_of() { if [ "$1" = float ]; then echo build/perf-state-float; else echo build/perf-state; fi; }
-for prec in openmp float; do
-  state=$(state_of "$prec")
-  if [ ! -f "$state/checkpoint.bin" ]; then
-    log "making the $prec benchmark state ($state, 1-2 min)"
-    "build/$prec/app/dem-biaxial" perf/state.toml -o "$state" --no-figures >"$OUT/state_$prec.log" 2>&1 \
-      || { tail -n 20 "$OUT/state_$prec.log" >&2; exit 1; }
-  fi
-done
+declare -A state_of
+for prec in openmp float; do state_of[$prec]=$(bash perf/state.sh "$prec"); done
 
 bench() {  # bench <preset> <threads> <cpus> <tag> <round>
-  local prec=$1 t=$2 cpus=$3 tag=$4 r=$5 state
-  state=$(state_of "$prec")
+  local prec=$1 t=$2 cpus=$3 tag=$4 r=$5
   log "round $r: $prec, $t thread(s) on CPU(s) $cpus"
-  taskset -c "$cpus" env OMP_PROC_BIND=false OMP_NUM_THREADS="$t" DEM_BENCH_STATE="$state/checkpoint.bin" \
+  taskset -c "$cpus" env OMP_PROC_BIND=false OMP_NUM_THREADS="$t" DEM_BENCH_STATE="${state_of[$prec]}" \
     "build/$prec/perf/dem-bench" --benchmark_filter='^BM_BiaxialStep/' \
     --benchmark_out="$OUT/${prec}_${tag}_r$r.json" --benchmark_out_format=json >"$OUT/bench.log" 2>&1 \
     || { tail -n 20 "$OUT/bench.log" >&2; exit 1; }

@@ -31,8 +31,7 @@ cmake -DEXE_A=build/openmp/tests/dem-trajectory -DENV_A=OMP_NUM_THREADS=2 \
       -DCOMPARE=build/openmp/tests/dem-trajectory-compare -DTOL=1e-8 -DOUT=build/cuda/trajectory \
       -P tests/compare_trajectories.cmake
 
-state=build/perf-state/checkpoint.bin  # written by the OpenMP app, read by the CUDA benchmark
-[ -f "$state" ] || build/openmp/app/dem-biaxial perf/state.toml -o build/perf-state --no-figures
+state=$(bash perf/state.sh openmp)  # written by the OpenMP app, read by the CUDA benchmark
 echo "== whole biaxial step on the GPU"
 # Each size: a fresh tiled state, 1,000 timed steps (fixed: BM_BiaxialStep's window).
 DEM_BENCH_LARGE=1 DEM_BENCH_STATE=$state build/cuda/perf/dem-bench --benchmark_filter='^BM_BiaxialStep/(6|20|40)/'

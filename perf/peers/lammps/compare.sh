@@ -16,7 +16,7 @@
 # apart, so unpinned 1-way runs timed whichever CPU each process landed on; PIN=0
 # leaves placement to the OS; PIN_CPU sets the 1-way runs' CPU).
 # Installs Debian's lammps with apt-get if it is missing, makes the benchmark state if
-# it is missing, and builds the openmp preset only if dem-bench is missing.
+# it is missing or stale (perf/state.sh), and builds the openmp preset only if dem-bench is missing.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 cd "$here/../../.."
@@ -52,11 +52,7 @@ if [ ! -x "$bench" ] || [ ! -x "$app" ]; then
   log "dem-bench or dem-biaxial missing: bash scripts/build openmp"
   bash scripts/build openmp
 fi
-if [ ! -f "$state/particles.csv" ] || [ ! -f build/perf-state/checkpoint.bin ]; then
-  log "making the benchmark state (perf/state.toml -> build/perf-state, 1-2 min)"
-  "$app" perf/state.toml -o build/perf-state --no-figures >"$work/state.log" 2>&1 \
-    || { tail -n 20 "$work/state.log" >&2; exit 1; }
-fi
+bash perf/state.sh openmp >/dev/null
 
 # --- the same system as a LAMMPS data file ------------------------------------------
 "$PY" "$here/make_data.py" "$state" "$work" "$K" >"$work/system.json"

@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# The benchmarks' sample: perf/state.toml run by a preset's app, into build/perf-state
+# (build/perf-state-float for the float preset). Made when missing, or when its
+# checkpoint is of another format version than this source writes (dem-bench would
+# refuse it). Prints the checkpoint's path.
+#
+#   bash perf/state.sh [PRESET]     (default openmp; the preset's app must be built)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+preset=${1:-openmp}
+out=build/perf-state
+[ "$preset" = float ] && out=build/perf-state-float
+want=$(sed -n 's/.*kVersion = \([0-9]*\);.*/\1/p' app/checkpoint_format.hpp)
+have=none
+[ -f "$out/checkpoint.bin" ] && have=$(od -An -tu4 -j8 -N4 "$out/checkpoint.bin" | tr -d ' ')
+if [ "$have" != "$want" ] || [ ! -f "$out/state/iso/particles.csv" ]; then
+  echo "[state] making $out (perf/state.toml, $preset app, about a minute; checkpoint version $have, want $want)" >&2
+  mkdir -p build
+  "build/$preset/app/dem-biaxial" perf/state.toml -o "$out" --no-figures >"$out.log" 2>&1 \
+    || { tail -n 20 "$out.log" >&2; exit 1; }
+  have=$(od -An -tu4 -j8 -N4 "$out/checkpoint.bin" | tr -d ' ')
+  [ "$have" = "$want" ] || { echo "[state] the $preset app wrote version $have: rebuild it (bash scripts/build $preset)" >&2; exit 1; }
+fi
+echo "$out/checkpoint.bin"
