@@ -3,6 +3,8 @@
 // repeats the original bit for bit.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "../same_state.hpp"
 #include "checkpoint.hpp"
 
@@ -77,6 +79,7 @@ using test::bonded_packing;
 
 TEST(Checkpoint, ContinuedSimulationRepeatsTheOriginalExactly) {
   Simulation a = bonded_packing();
+  a.p.material.rho = real(2.5);  // not the default: the density must travel too
   app::RunFrame fa{"biaxial", a.cell.h, {}};
   Records r;
   app::put_simulation(r, a, fa);
@@ -84,6 +87,7 @@ TEST(Checkpoint, ContinuedSimulationRepeatsTheOriginalExactly) {
   app::RunFrame fb;
   app::get_simulation(app::ckpt::decode(app::ckpt::encode(r), "mem"), b, fb);
   EXPECT_EQ(fb.stage, "biaxial");
+  EXPECT_EQ(b.p.material.rho, real(2.5));
   a.run(400);
   b.run(400);  // crosses neighbour rebuilds and re-sorts
   EXPECT_GT(a.nl.builds, 1);
@@ -110,6 +114,28 @@ TEST(Checkpoint, InconsistentContentRefusedAndTargetUntouched) {
                  CheckpointError) << name;
     EXPECT_EQ(target.p.n, 0);
     EXPECT_EQ(frame.stage, "untouched");
+  }
+}
+
+// The density must be positive and finite.
+TEST(Checkpoint, BadDensityRefusedByName) {
+  const Simulation a = bonded_packing();
+  Records good;
+  app::put_simulation(good, a, app::RunFrame{});
+  using lim = std::numeric_limits<real>;
+  for (const real rho : {real(0), real(-1), lim::quiet_NaN(), lim::infinity()}) {
+    Records bad("bad");
+    for (const auto& [k, rec] : good.map())
+      if (k != "p.density") bad.insert(k, rec);
+    bad.put_scalar("p.density", rho);
+    Simulation target;
+    app::RunFrame frame;
+    try {
+      app::get_simulation(app::ckpt::decode(app::ckpt::encode(bad), "bad"), target, frame);
+      ADD_FAILURE() << "accepted density " << rho;
+    } catch (const CheckpointError& e) {
+      EXPECT_NE(std::string(e.what()).find("record 'p.density' out of range"), std::string::npos) << e.what();
+    }
   }
 }
 
