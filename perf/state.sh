@@ -11,14 +11,13 @@ preset=${1:-openmp}
 out=build/perf-state
 [ "$preset" = float ] && out=build/perf-state-float
 want=$(sed -n 's/.*kVersion = \([0-9]*\);.*/\1/p' app/checkpoint_format.hpp)
-have=none
-[ -f "$out/checkpoint.bin" ] && have=$(od -An -tu4 -j8 -N4 "$out/checkpoint.bin" | tr -d ' ')
+version() { [ -f "$out/checkpoint.bin" ] && od -An -tu4 -j8 -N4 "$out/checkpoint.bin" | tr -d ' ' || echo none; }
+have=$(version)
 if [ "$have" != "$want" ] || [ ! -f "$out/state/iso/particles.csv" ]; then
   echo "[state] making $out (perf/state.toml, $preset app, about a minute; checkpoint version $have, want $want)" >&2
-  mkdir -p build
   "build/$preset/app/dem-biaxial" perf/state.toml -o "$out" --no-figures >"$out.log" 2>&1 \
     || { tail -n 20 "$out.log" >&2; exit 1; }
-  have=$(od -An -tu4 -j8 -N4 "$out/checkpoint.bin" | tr -d ' ')
+  have=$(version)
   [ "$have" = "$want" ] || { echo "[state] the $preset app wrote version $have: rebuild it (bash scripts/build $preset)" >&2; exit 1; }
 fi
 echo "$out/checkpoint.bin"
