@@ -53,33 +53,22 @@ struct ParticlePredictor {
   ParticlePredictor(Integrator scheme, const Particles& p, real dt, bool rotation, const Mat2& h_ref);
 
   KOKKOS_INLINE_FUNCTION real block(int i0, int ni) const {
-    const auto s_ = raw(s), v_ = raw(v), a_ = raw(a), b_ = raw(b), sr_ = raw(sr);
+    const auto s_ = raw(s), sr_ = raw(sr);
+    real *sp = s.data(), *vp = v.data(), *ap = a.data(), *bp = b.data();
     real *th_ = raw(th), *om_ = raw(om), *al_ = raw(al), *al3_ = raw(al3);
     const Mat2 hl = h_ref;
     const real dtl = dt;
-    real u2[kLoopBlock];
     if (gear) {
-      DEM_SIMD
-      for (int q = 0; q < ni; ++q) {
-        const int i = i0 + q;
-        Gear::predict(s_(i, 0), v_(i, 0), a_(i, 0), b_(i, 0), dtl);
-        Gear::predict(s_(i, 1), v_(i, 1), a_(i, 1), b_(i, 1), dtl);
-        u2[q] = displacement2(hl, Vec2{s_(i, 0), s_(i, 1)}, Vec2{sr_(i, 0), sr_(i, 1)});
-      }
+      for_each_component(i0, ni, s_.stride, [&](int e, int) { Gear::predict(sp[e], vp[e], ap[e], bp[e], dtl); });
       if (rotation) {
         DEM_SIMD
         for (int i = i0; i < i0 + ni; ++i) Gear::predict(th_[i], om_[i], al_[i], al3_[i], dtl);
       }
     } else {
-      DEM_SIMD
-      for (int q = 0; q < ni; ++q) {
-        const int i = i0 + q;
-        for (int d = 0; d < 2; ++d) {
-          v_(i, d) += dtl / 2 * a_(i, d);
-          s_(i, d) += dtl * v_(i, d);
-        }
-        u2[q] = displacement2(hl, Vec2{s_(i, 0), s_(i, 1)}, Vec2{sr_(i, 0), sr_(i, 1)});
-      }
+      for_each_component(i0, ni, s_.stride, [&](int e, int) {
+        vp[e] += dtl / 2 * ap[e];
+        sp[e] += dtl * vp[e];
+      });
       if (rotation) {
         DEM_SIMD
         for (int i = i0; i < i0 + ni; ++i) {
@@ -87,6 +76,12 @@ struct ParticlePredictor {
           th_[i] += dtl * om_[i];
         }
       }
+    }
+    real u2[kLoopBlock];
+    DEM_SIMD
+    for (int q = 0; q < ni; ++q) {
+      const int i = i0 + q;
+      u2[q] = displacement2(hl, Vec2{s_(i, 0), s_(i, 1)}, Vec2{sr_(i, 0), sr_(i, 1)});
     }
     return lane_max<kLoopBlock>(u2, ni);
   }
@@ -104,30 +99,31 @@ struct ParticleCorrector {
   ParticleCorrector(Integrator scheme, const Particles& p, const Cell& cell, real dt, bool rotation);
 
   KOKKOS_INLINE_FUNCTION void block(int i0, int ni) const {
-    const auto s_ = raw(s), v_ = raw(v), a_ = raw(a), b_ = raw(b), f_ = raw(f);
+    const auto f_ = raw(f);
+    real *sp = s.data(), *vp = v.data(), *ap = a.data(), *bp = b.data();
     real *th_ = raw(th), *om_ = raw(om), *al_ = raw(al), *al3_ = raw(al3);
     const real *tq_ = raw(tq), *r_ = raw(r);
     const DiskMaterial matl = mat;
     const Mat2 hil = hi;
     const real dtl = dt;
+    real acc[2 * kLoopBlock];  // reduced-space accelerations, components interleaved
+    DEM_SIMD
+    for (int q = 0; q < ni; ++q) {
+      const int i = i0 + q;
+      const Vec2 ai = (real(1) / matl.mass(r_[i])) * (hil * Vec2{f_(i, 0), f_(i, 1)});
+      acc[2 * q] = ai.x; acc[2 * q + 1] = ai.y;
+    }
     if (gear) {
-      DEM_SIMD
-      for (int i = i0; i < i0 + ni; ++i) {
-        const Vec2 acc = (real(1) / matl.mass(r_[i])) * (hil * Vec2{f_(i, 0), f_(i, 1)});
-        Gear::correct(s_(i, 0), v_(i, 0), a_(i, 0), b_(i, 0), acc.x, dtl);
-        Gear::correct(s_(i, 1), v_(i, 1), a_(i, 1), b_(i, 1), acc.y, dtl);
-      }
+      for_each_component(i0, ni, f_.stride, [&](int e, int l) { Gear::correct(sp[e], vp[e], ap[e], bp[e], acc[l], dtl); });
       if (rotation) {
         DEM_SIMD
         for (int i = i0; i < i0 + ni; ++i) Gear::correct(th_[i], om_[i], al_[i], al3_[i], tq_[i] / matl.inertia(r_[i]), dtl);
       }
     } else {
-      DEM_SIMD
-      for (int i = i0; i < i0 + ni; ++i) {
-        const Vec2 acc = (real(1) / matl.mass(r_[i])) * (hil * Vec2{f_(i, 0), f_(i, 1)});
-        a_(i, 0) = acc.x; a_(i, 1) = acc.y;
-        v_(i, 0) += dtl / 2 * acc.x; v_(i, 1) += dtl / 2 * acc.y;
-      }
+      for_each_component(i0, ni, f_.stride, [&](int e, int l) {
+        ap[e] = acc[l];
+        vp[e] += dtl / 2 * acc[l];
+      });
       if (rotation) {
         DEM_SIMD
         for (int i = i0; i < i0 + ni; ++i) {

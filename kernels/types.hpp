@@ -33,6 +33,21 @@ template <class T> struct Raw2 {
 };
 template <class T> KOKKOS_INLINE_FUNCTION Raw2<T> raw(const View2<T>& v) { return {v.data(), int(v.stride(1))}; }
 
+// f(e, l) for both components d of items i = i0 .. i0 + ni - 1 of View2s laid out like
+// View2 (stride: Raw2::stride): e is the element's offset from data(), l = 2 (i - i0) + d.
+// For updates that treat the two components alike: with LayoutRight (the host) the block
+// is one contiguous loop, with no shuffling of components in and out of SIMD registers.
+template <class F>
+KOKKOS_INLINE_FUNCTION void for_each_component(int i0, int ni, int stride, F&& f) {
+  if constexpr (std::is_same<View2<real>::array_layout, Kokkos::LayoutRight>::value) {
+    DEM_SIMD
+    for (int l = 0; l < 2 * ni; ++l) f(2 * i0 + l, l);
+  } else {
+    for (int d = 0; d < 2; ++d)
+      for (int q = 0; q < ni; ++q) f(i0 + q + stride * d, 2 * q + d);
+  }
+}
+
 struct Vec2 {
   real x = 0, y = 0;
 };
