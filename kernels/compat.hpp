@@ -23,6 +23,24 @@
 #define DEM_SIMD
 #endif
 
+// DEM_GATHER_FUNCTION before a function whose loop loads through index lists (gathers), and
+// DEM_GATHER_LOOP before that loop: on x86 hosts without AVX-512 the loop stays scalar,
+// because emulated SIMD gathers (a load and an insert per lane) cost more than scalar
+// loads there (the pair kernel's inputs: 12 % of the kernel on Zen 3, AVX2). Elsewhere,
+// and in GPU builds, an inline function with a DEM_SIMD loop.
+#if defined(__x86_64__) && !defined(__AVX512F__) && !defined(KOKKOS_ENABLE_CUDA) && !defined(KOKKOS_ENABLE_HIP) && \
+    defined(__clang__)
+#define DEM_GATHER_FUNCTION KOKKOS_INLINE_FUNCTION
+#define DEM_GATHER_LOOP _Pragma("clang loop vectorize(disable)")
+#elif defined(__x86_64__) && !defined(__AVX512F__) && !defined(KOKKOS_ENABLE_CUDA) && !defined(KOKKOS_ENABLE_HIP) && \
+    defined(__GNUC__)
+#define DEM_GATHER_FUNCTION __attribute__((noinline, optimize("no-tree-vectorize")))  // GCC < 14: no loop pragma
+#define DEM_GATHER_LOOP
+#else
+#define DEM_GATHER_FUNCTION KOKKOS_INLINE_FUNCTION
+#define DEM_GATHER_LOOP DEM_SIMD
+#endif
+
 // DEM_PREFETCH(p): ask the host cache to fetch the line of p (no effect on results).
 #if defined(__CUDA_ARCH__) || defined(__HIP_DEVICE_COMPILE__) || !(defined(__GNUC__) || defined(__clang__))
 #define DEM_PREFETCH(p)

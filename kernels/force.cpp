@@ -39,9 +39,32 @@ int lookahead(const NeighborList& nl, int n) {
   return d;
 }
 
+// A block's pair inputs from their two particles, for the contact law's SIMD loop to read
+// as block arrays (see DEM_GATHER_FUNCTION).
+struct PairInputs {
+  real dsx[kLoopBlock], dsy[kLoopBlock];  // reduced branch, minimum image
+  real dvx[kLoopBlock], dvy[kLoopBlock];  // reduced relative velocity
+  real wr[kLoopBlock];                    // omega_i r_i + omega_j r_j
+  real ri[kLoopBlock], rj[kLoopBlock];
+};
+template <class M>
+DEM_GATHER_FUNCTION void gather_pair_inputs(int k0, int nk, const int* pi, const int* pj, Raw2<real> s,
+                                            Raw2<real> v, const real* r, const real* omega, PairInputs& in) {
+  DEM_GATHER_LOOP
+  for (int q = 0; q < nk; ++q) {
+    const int i = pi[k0 + q], j = pj[k0 + q];
+    const Vec2 ds = min_image(Vec2{s(j, 0) - s(i, 0), s(j, 1) - s(i, 1)});
+    in.dsx[q] = ds.x; in.dsy[q] = ds.y;
+    in.dvx[q] = v(j, 0) - v(i, 0); in.dvy[q] = v(j, 1) - v(i, 1);
+    in.wr[q] = M::rotation ? omega[i] * r[i] + omega[j] * r[j] : real(0);
+    in.ri[q] = r[i]; in.rj[q] = r[j];
+  }
+}
+
 // Pass 1 over the pairs: contact law, history update, contact stress; fij(k) is the
-// force on pair_j(k). Blocks of kLoopBlock pairs: on the host each block is one SIMD loop
-// (the law is branch-free) whose per-pair stress terms are then summed by lane_sum;
+// force on pair_j(k). Blocks of kLoopBlock pairs: on the host each block's inputs are
+// gathered first, then the law (branch-free) runs as one SIMD loop whose per-pair stress
+// terms are summed by lane_sum;
 // block_reduce adds the blocks' sums in block order (whatever the thread count).
 template <class M>
 PairSums pair_pass(const ContactParams& c, Particles& p, NeighborList& nl, const Cell& cell, real dt) {
@@ -77,19 +100,20 @@ PairSums pair_pass(const ContactParams& c, Particles& p, NeighborList& nl, const
       for (int a = lo; a <= hi; a += 4) { DEM_PREFETCH(&s(a, 0)); DEM_PREFETCH(&v(a, 0)); }
       for (int a = lo; a <= hi; a += 8) { DEM_PREFETCH(r + a); DEM_PREFETCH(omega + a); }
     }
+    PairInputs in;
+    gather_pair_inputs<M>(k0, nk, pi, pj, s, v, r, omega, in);
     DEM_SIMD
     for (int q = 0; q < nk; ++q) {
       const int k = k0 + q;
-      const int i = pi[k], j = pj[k];
-      const Vec2 ds = min_image(Vec2{s(j, 0) - s(i, 0), s(j, 1) - s(i, 1)});
+      const Vec2 ds{in.dsx[q], in.dsy[q]};
       PairKinematics kin;
       kin.l = hl * ds;
-      kin.ldot = hdl * ds + hl * Vec2{v(j, 0) - v(i, 0), v(j, 1) - v(i, 1)};
-      kin.wr = M::rotation ? omega[i] * r[i] + omega[j] * r[j] : real(0);
-      const real mi = mat.mass(r[i]), mj = mat.mass(r[j]);
+      kin.ldot = hdl * ds + hl * Vec2{in.dvx[q], in.dvy[q]};
+      kin.wr = in.wr[q];
+      const real mi = mat.mass(in.ri[q]), mj = mat.mass(in.rj[q]);
       const real meff = M::damping ? mi * mj / (mi + mj) : real(0);
       const bool was_cohesive = M::cohesion & (coh[k] != 0);
-      const PairForce f = contact_force<M>(cp, kin, r[i] + r[j], meff, M::friction ? ft[k] : real(0),
+      const PairForce f = contact_force<M>(cp, kin, in.ri[q] + in.rj[q], meff, M::friction ? ft[k] : real(0),
                                            was_cohesive, dtl);
       if (M::cohesion) coh[k] = int(f.cohesive);
       if (M::friction) ft[k] = f.ft;
