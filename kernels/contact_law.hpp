@@ -35,12 +35,13 @@ struct PairForce {
   bool cohesive = false;
 };
 
-// r: sum of radii; meff: reduced mass; ft, cohesive: history at the start of the step.
+// r: sum of radii; damping_scale: sqrt(kn meff), meff the reduced mass; ft, cohesive:
+// history at the start of the step.
 // Written without branches (selects only), so that a SIMD loop over pairs can inline
 // it; an open pair (delta < 0 or d = 0) gets the all-zero result.
 template <class M>
 KOKKOS_INLINE_FUNCTION PairForce contact_force(const ContactParams& c, const PairKinematics k, real rsum,
-                                               real meff, real ft, bool cohesive, real dt) {
+                                               real damping_scale, real ft, bool cohesive, real dt) {
   PairForce out;
   const real d = norm(k.l);
   const real delta = rsum - d;
@@ -50,7 +51,7 @@ KOKKOS_INLINE_FUNCTION PairForce contact_force(const ContactParams& c, const Pai
   const real fel = c.kn * delta;
   real fn = fel;
   if (M::cohesion) fn = bonded ? fn - c.f0 : fn;
-  if (M::damping) fn -= real(2) * c.zeta * sqrt(c.kn * meff) * dot(k.ldot, n);
+  if (M::damping) fn -= real(2) * c.zeta * damping_scale * dot(k.ldot, n);
   Vec2 f = fn * n;
   if (M::friction) {
     const Vec2 t = perp(n);

@@ -45,7 +45,7 @@ struct PairInputs {
   real dsx[kLoopBlock], dsy[kLoopBlock];  // reduced branch, minimum image
   real dvx[kLoopBlock], dvy[kLoopBlock];  // reduced relative velocity
   real wr[kLoopBlock];                    // omega_i r_i + omega_j r_j
-  real ri[kLoopBlock], rj[kLoopBlock];
+  real rs[kLoopBlock];                    // r_i + r_j
 };
 template <class M>
 DEM_GATHER_FUNCTION void gather_pair_inputs(int k0, int nk, const int* pi, const int* pj, Raw2<real> s,
@@ -57,25 +57,42 @@ DEM_GATHER_FUNCTION void gather_pair_inputs(int k0, int nk, const int* pi, const
     in.dsx[q] = ds.x; in.dsy[q] = ds.y;
     in.dvx[q] = v(j, 0) - v(i, 0); in.dvy[q] = v(j, 1) - v(i, 1);
     in.wr[q] = M::rotation ? omega[i] * r[i] + omega[j] * r[j] : real(0);
-    in.ri[q] = r[i]; in.rj[q] = r[j];
+    in.rs[q] = r[i] + r[j];
   }
+}
+
+// See NeighborList::damping_scale; same expression as the law had.
+void update_damping_scale(const ContactParams& c, const Particles& p, NeighborList& nl) {
+  if (nl.damping_pairs.data() == nl.pair_i.data() && nl.damping_kn == c.kn && nl.damping_rho == p.material.rho)
+    return;
+  if (int(nl.damping_scale.extent(0)) != nl.n_pairs) nl.damping_scale = View1<real>("damping_scale", nl.n_pairs);
+  auto sc = nl.damping_scale; auto pi = nl.pair_i; auto pj = nl.pair_j; auto r = p.radius;
+  const DiskMaterial mat = p.material;
+  const real kn = c.kn;
+  Kokkos::parallel_for("dem::damping_scale", Kokkos::RangePolicy<ExecSpace>(0, nl.n_pairs), KOKKOS_LAMBDA(int k) {
+    const real mi = mat.mass(r(pi(k))), mj = mat.mass(r(pj(k)));
+    sc(k) = sqrt(kn * (mi * mj / (mi + mj)));
+  });
+  nl.damping_pairs = nl.pair_i;
+  nl.damping_kn = c.kn; nl.damping_rho = p.material.rho;
 }
 
 // Pass 1 over the pairs: contact law, history update, contact stress; fij(k) is the
 // force on pair_j(k). Blocks of kLoopBlock pairs: on the host each block's inputs are
 // gathered first, then the law (branch-free) runs as one SIMD loop whose per-pair stress
-// terms are summed by lane_sum;
-// block_reduce adds the blocks' sums in block order (whatever the thread count).
+// terms are summed by lane_sum; block_reduce adds the blocks' sums in block order
+// (whatever the thread count).
 template <class M>
 PairSums pair_pass(const ContactParams& c, Particles& p, NeighborList& nl, const Cell& cell, real dt) {
   const Mat2 h = cell.h, hd = cell.hd;
   auto s_ = p.s; auto v_ = p.v; auto r_ = p.radius; auto omega_ = p.omega;
-  const DiskMaterial mat_ = p.material;
   auto pi_ = nl.pair_i; auto pj_ = nl.pair_j; auto ft_ = nl.ft; auto coh_ = nl.cohesive;
   auto touching_ = nl.touching; auto fij_ = nl.fij;
   const int np = nl.n_pairs, n = p.n;
   if (nl.ahead < 0) nl.ahead = lookahead(nl, n);
   const int ahead = nl.ahead;
+  if (M::damping) update_damping_scale(c, p, nl);
+  auto damp_ = nl.damping_scale;
   constexpr int B = kLoopBlock;
   return block_reduce<PairSums>(kernel_name(M::friction, M::cohesion), (np + B - 1) / B,
                                 KOKKOS_LAMBDA(int blk, PairSums& acc) {
@@ -86,11 +103,11 @@ PairSums pair_pass(const ContactParams& c, Particles& p, NeighborList& nl, const
     const real *r = raw(r_), *omega = raw(omega_);
     const int *pi = raw(pi_), *pj = raw(pj_);
     real* ft = raw(ft_);
+    const real* damp = raw(damp_);
     int *coh = raw(coh_), *touching = raw(touching_);
     // Everything the loop reads as locals (pointers, parameters), so that the compiler
     // sees loop invariants and vectorises.
     const ContactParams cp = c;
-    const DiskMaterial mat = mat_;
     const Mat2 hl = h, hdl = hd;
     const real dtl = dt;
     // The second members run up to `ahead` past the first ones, in an order the hardware
@@ -110,11 +127,9 @@ PairSums pair_pass(const ContactParams& c, Particles& p, NeighborList& nl, const
       kin.l = hl * ds;
       kin.ldot = hdl * ds + hl * Vec2{in.dvx[q], in.dvy[q]};
       kin.wr = in.wr[q];
-      const real mi = mat.mass(in.ri[q]), mj = mat.mass(in.rj[q]);
-      const real meff = M::damping ? mi * mj / (mi + mj) : real(0);
       const bool was_cohesive = M::cohesion & (coh[k] != 0);
-      const PairForce f = contact_force<M>(cp, kin, in.ri[q] + in.rj[q], meff, M::friction ? ft[k] : real(0),
-                                           was_cohesive, dtl);
+      const PairForce f = contact_force<M>(cp, kin, in.rs[q], M::damping ? damp[k] : real(0),
+                                           M::friction ? ft[k] : real(0), was_cohesive, dtl);
       if (M::cohesion) coh[k] = int(f.cohesive);
       if (M::friction) ft[k] = f.ft;
       touching[k] = int(f.touching);

@@ -28,6 +28,14 @@ struct NeighborList {
   // of the first members the pair pass meets second members (for prefetching; < 0: not
   // known yet).
   int ahead = -1;
+  // sqrt(kn meff) of each pair, for the viscous damping: a function of the radii (fixed
+  // between builds: the cutoff depends on them too), the density and the stiffness, so
+  // computed once for a list instead of a division and a square root a pair and step.
+  // Valid while damping_pairs is pair_i (the same allocation: a rebuilt or restored list
+  // has a new one) and kn and rho are those it was computed with.
+  View1<real> damping_scale;
+  View1<int> damping_pairs;
+  real damping_kn = 0, damping_rho = 0;
 };
 
 // (Re)builds the list. With sort, particles are first reordered by bin (locality);

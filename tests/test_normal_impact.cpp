@@ -139,4 +139,30 @@ TEST(NormalImpactFrictional, HeadOnImpactCreatesNoSpin) {
   EXPECT_NEAR(a.tc, b.tc, 1e-12);
 }
 
+// The dashpot's force, -2 zeta sqrt(kn m_eff) v_n along the normal, follows a change of
+// stiffness or density made between two force evaluations without a neighbour rebuild
+// (the law's sqrt(kn m_eff) is kept per pair between evaluations).
+TEST(NormalDashpot, FollowsStiffnessAndDensityWithoutRebuild) {
+  const double r1 = 0.375, r2 = 0.625, overlap = 0.01, vn = 0.3, zeta = 0.2;
+  std::vector<Disk> d(2);
+  d[0] = {8.0, 10.0, r1, 0.5 * vn, 0, 0};
+  d[1] = {8.0 + r1 + r2 - overlap, 10.0, r2, -0.5 * vn, 0, 0};  // approaching along +x
+  Simulation sim = make_sim({20, 0, 0, 20}, d);
+  sim.contact.zeta = real(zeta);
+  sim.model = {false, false, false, true};
+  sim.initialize();
+  for (const auto [kn, rho] : {std::pair{1000.0, 1.0}, std::pair{4000.0, 1.0}, std::pair{4000.0, 2.5}}) {
+    sim.contact.kn = real(kn);
+    sim.p.material.rho = real(rho);
+    compute_forces(sim.model, sim.contact, sim.p, sim.nl, sim.cell, sim.dt);
+    const double m1 = disk_mass(r1, rho), m2 = disk_mass(r2, rho), meff = m1 * m2 / (m1 + m2);
+    // Force on disk 1 (at +x): elastic push +kn delta, dashpot against the approach (+x too).
+    const double expected = kn * overlap + 2 * zeta * std::sqrt(kn * meff) * vn;
+    const PairState st = pair_state(sim.nl, sim.p, 0, 1);
+    ASSERT_TRUE(st.found);
+    EXPECT_NEAR(st.force_on_b.x, expected, 1e-9 * expected) << "kn " << kn << ", rho " << rho;
+    EXPECT_NEAR(st.force_on_b.y, 0, 1e-12);
+  }
+}
+
 }  // namespace
