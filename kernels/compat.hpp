@@ -28,13 +28,16 @@
 // because emulated SIMD gathers (a load and an insert per lane) cost more than scalar
 // loads there (the pair kernel's inputs: 12 % of the kernel on Zen 3, AVX2). Elsewhere,
 // and in GPU builds, an inline function with a DEM_SIMD loop.
-#if defined(__x86_64__) && !defined(__AVX512F__) && !defined(KOKKOS_ENABLE_CUDA) && !defined(KOKKOS_ENABLE_HIP) && \
-    defined(__clang__)
+#if defined(__x86_64__) && !defined(__AVX512F__) && !defined(KOKKOS_ENABLE_CUDA) && !defined(KOKKOS_ENABLE_HIP)
+#define DEM_SCALAR_GATHERS 1
+#else
+#define DEM_SCALAR_GATHERS 0
+#endif
+#if DEM_SCALAR_GATHERS && defined(__clang__)
 #define DEM_GATHER_FUNCTION KOKKOS_INLINE_FUNCTION
 #define DEM_GATHER_LOOP _Pragma("clang loop vectorize(disable)")
-#elif defined(__x86_64__) && !defined(__AVX512F__) && !defined(KOKKOS_ENABLE_CUDA) && !defined(KOKKOS_ENABLE_HIP) && \
-    defined(__GNUC__)
-#define DEM_GATHER_FUNCTION __attribute__((noinline, optimize("no-tree-vectorize")))  // GCC < 14: no loop pragma
+#elif DEM_SCALAR_GATHERS && defined(__GNUC__)  // GCC before 14 has no loop pragma for it
+#define DEM_GATHER_FUNCTION __attribute__((noinline, optimize("no-tree-vectorize")))
 #define DEM_GATHER_LOOP
 #else
 #define DEM_GATHER_FUNCTION KOKKOS_INLINE_FUNCTION

@@ -43,8 +43,8 @@ int lookahead(const NeighborList& nl, int n) {
 // as block arrays (see DEM_GATHER_FUNCTION).
 struct PairInputs {
   real dsx[kLoopBlock], dsy[kLoopBlock];  // reduced branch, minimum image
-  real dvx[kLoopBlock], dvy[kLoopBlock];  // reduced relative velocity
-  real wr[kLoopBlock];                    // omega_i r_i + omega_j r_j
+  real dvx[kLoopBlock], dvy[kLoopBlock];  // reduced relative velocity (friction or damping)
+  real wr[kLoopBlock];                    // omega_i r_i + omega_j r_j (rotation)
   real rs[kLoopBlock];                    // r_i + r_j
 };
 template <class M>
@@ -55,8 +55,8 @@ DEM_GATHER_FUNCTION void gather_pair_inputs(int k0, int nk, const int* pi, const
     const int i = pi[k0 + q], j = pj[k0 + q];
     const Vec2 ds = min_image(Vec2{s(j, 0) - s(i, 0), s(j, 1) - s(i, 1)});
     in.dsx[q] = ds.x; in.dsy[q] = ds.y;
-    in.dvx[q] = v(j, 0) - v(i, 0); in.dvy[q] = v(j, 1) - v(i, 1);
-    in.wr[q] = M::rotation ? omega[i] * r[i] + omega[j] * r[j] : real(0);
+    if (M::friction || M::damping) { in.dvx[q] = v(j, 0) - v(i, 0); in.dvy[q] = v(j, 1) - v(i, 1); }
+    if (M::rotation) in.wr[q] = omega[i] * r[i] + omega[j] * r[j];
     in.rs[q] = r[i] + r[j];
   }
 }
@@ -125,8 +125,9 @@ PairSums pair_pass(const ContactParams& c, Particles& p, NeighborList& nl, const
       const Vec2 ds{in.dsx[q], in.dsy[q]};
       PairKinematics kin;
       kin.l = hl * ds;
-      kin.ldot = hdl * ds + hl * Vec2{in.dvx[q], in.dvy[q]};
-      kin.wr = in.wr[q];
+      // Only what the model uses was gathered (a frictionless, undamped law reads no velocities).
+      if (M::friction || M::damping) kin.ldot = hdl * ds + hl * Vec2{in.dvx[q], in.dvy[q]};
+      kin.wr = M::rotation ? in.wr[q] : real(0);
       const bool was_cohesive = M::cohesion & (coh[k] != 0);
       const PairForce f = contact_force<M>(cp, kin, in.rs[q], M::damping ? damp[k] : real(0),
                                            M::friction ? ft[k] : real(0), was_cohesive, dtl);

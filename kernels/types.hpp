@@ -34,7 +34,8 @@ template <class T> struct Raw2 {
 template <class T> KOKKOS_INLINE_FUNCTION Raw2<T> raw(const View2<T>& v) { return {v.data(), int(v.stride(1))}; }
 
 // f(e, l) for both components d of items i = i0 .. i0 + ni - 1 of View2s laid out like
-// View2 (stride: Raw2::stride): e is the element's offset from data(), l = 2 (i - i0) + d.
+// View2 and of the same extent (stride: their Raw2::stride): e is the element's offset
+// from data(), l = 2 (i - i0) + d.
 // For updates that treat the two components alike: with LayoutRight (the host) the block
 // is one contiguous loop, with no shuffling of components in and out of SIMD registers.
 template <class F>
