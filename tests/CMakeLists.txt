@@ -12,6 +12,8 @@ set(DEM_TEST_SOURCES
   test_stress.cpp
   test_integrator_order.cpp
   test_block_reduce.cpp
+  test_cell_control.cpp
+  test_diagnostics.cpp
 )
 add_executable(dem_physics_tests ${DEM_TEST_SOURCES})
 target_link_libraries(dem_physics_tests PRIVATE dem_kernels GTest::gtest)
