@@ -13,3 +13,12 @@ add_executable(dem_analysis_tests
 )
 target_link_libraries(dem_analysis_tests PRIVATE dem_analysis GTest::gtest GTest::gtest_main)
 gtest_discover_tests(dem_analysis_tests DISCOVERY_TIMEOUT 60)
+
+# The snapshot format end to end: states written by the app's own writer
+# (app/state.cpp) and read by the analysis reader (analysis/snapshot.cpp). Needs the
+# app library (Kokkos), so a separate binary with the Kokkos test main.
+if(TARGET dem_app)
+  add_executable(dem_analysis_app_tests ${PROJECT_SOURCE_DIR}/tests/main.cpp test_app_snapshot.cpp)
+  target_link_libraries(dem_analysis_app_tests PRIVATE dem_app dem_analysis GTest::gtest)
+  gtest_discover_tests(dem_analysis_app_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OMP_PROC_BIND=false")
+endif()

@@ -2,8 +2,10 @@
 # Interrupted runs lose nothing: a run killed with SIGKILL during loading, and one
 # stopped with SIGTERM during compression, resumed with --resume (the latter on another
 # thread count), write a timeseries.csv and snapshots identical (byte for byte) to the
-# uninterrupted run's, as does the same run on one thread instead of two. A corrupted or
-# truncated checkpoint is refused (exit 2) and leaves the folder as it was.
+# uninterrupted run's, as does the same run on one thread instead of two. The same holds
+# with the velocity Verlet integrator (a shorter run of the same scene killed during
+# loading). A corrupted or truncated checkpoint is refused (exit 2) and leaves the
+# folder as it was.
 #   resume.sh DEM_BIAXIAL WORKDIR
 set -euo pipefail
 exe=$1 work=$2
@@ -28,17 +30,20 @@ TOML
 export OMP_WAIT_POLICY=passive OMP_PROC_BIND=false
 fail() { echo "FAIL: $*" >&2; exit 1; }
 rows() { local n; n=$(grep -c "^$2," "$1/timeseries.csv" 2>/dev/null) || true; echo "${n:-0}"; }
+# same_results DIR [REFERENCE (default full)]
 same_results() {
-  cmp full/timeseries.csv "$1/timeseries.csv" || fail "$1: timeseries.csv differs from the uninterrupted run"
-  for f in full/state/*/particles.csv full/state/*/contacts.csv; do
-    cmp "$f" "$1/${f#full/}" || fail "$1: ${f#full/} differs"
+  local ref=${2:-full}
+  cmp "$ref/timeseries.csv" "$1/timeseries.csv" || fail "$1: timeseries.csv differs from the uninterrupted run"
+  for f in "$ref"/state/*/particles.csv "$ref"/state/*/contacts.csv; do
+    cmp "$f" "$1/${f#$ref/}" || fail "$1: ${f#$ref/} differs"
   done
-  echo "$1: timeseries.csv and $(ls full/state | wc -l) snapshots identical to the uninterrupted run"
+  echo "$1: timeseries.csv and $(ls "$ref/state" | wc -l) snapshots identical to the uninterrupted run"
 }
 # Starts a run in the background and waits until `rows DIR STAGE` reaches N.
+#   start_and_wait DIR STAGE N [SCENE (default scene.toml)]
 start_and_wait() {
-  local dir=$1 stage=$2 n=$3
-  "$exe" scene.toml -o "$dir" --threads 2 --no-figures 2> "$dir.log" &
+  local dir=$1 stage=$2 n=$3 scene=${4:-scene.toml}
+  "$exe" "$scene" -o "$dir" --threads 2 --no-figures 2> "$dir.log" &
   pid=$!
   for _ in $(seq 1 6000); do
     [ "$(rows "$dir" "$stage")" -ge "$n" ] && return 0
@@ -70,6 +75,26 @@ grep -q "resume with: dem-biaxial --resume stopped" stopped.log || fail "SIGTERM
 echo "stopped: $(tail -n 1 stopped.log)"
 "$exe" --resume stopped --threads 1 --no-figures 2> stopped-resume.log || fail "resume after SIGTERM: $(tail -n 3 stopped-resume.log)"
 same_results stopped
+
+# 2b. The velocity Verlet integrator, killed with SIGKILL during loading (shorter: to
+# half the strain, checkpoints every 50 steps). Its run differs from Gear's (so the
+# integrator key took effect), and the resumed run repeats it byte for byte.
+sed -e 's/^final_strain = .*/final_strain = 0.005/' -e 's/^snapshots = .*/snapshots = [0.004]/' \
+    -e 's/^checkpoint_steps = .*/checkpoint_steps = 50/' scene.toml > verlet.toml
+printf '[numerics]\nintegrator = "verlet"\n' >> verlet.toml
+"$exe" verlet.toml -o verlet-full --threads 2 --no-figures 2> verlet-full.log
+grep -Eq '"integrator" *: *"verlet"' verlet-full/summary.json || fail "verlet: summary.json does not name the integrator"
+vtotal=$(rows verlet-full biaxial)
+[ "$vtotal" -ge 40 ] || fail "verlet: only $vtotal loading rows"
+head -n "$((vtotal / 2))" full/timeseries.csv > gear-head.csv
+head -n "$((vtotal / 2))" verlet-full/timeseries.csv > verlet-head.csv
+cmp -s gear-head.csv verlet-head.csv && fail "verlet: the same rows as the Gear run (integrator ignored?)"
+start_and_wait verlet-killed biaxial $((vtotal / 2)) verlet.toml
+kill -KILL "$pid"; wait "$pid" 2>/dev/null || true
+echo "verlet-killed: SIGKILL with $(rows verlet-killed biaxial) of $vtotal loading rows written"
+"$exe" --resume verlet-killed --threads 2 --no-figures 2> verlet-resume.log || fail "verlet resume: $(tail -n 3 verlet-resume.log)"
+grep -q "resuming at step" verlet-resume.log || fail "verlet: no resume message"
+same_results verlet-killed verlet-full
 
 # 3. Damaged checkpoints are refused and change nothing.
 cp killed/checkpoint.bin good.bin

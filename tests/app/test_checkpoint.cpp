@@ -3,6 +3,9 @@
 // repeats the original bit for bit.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "../same_state.hpp"
@@ -92,6 +95,175 @@ TEST(Checkpoint, ContinuedSimulationRepeatsTheOriginalExactly) {
   b.run(400);  // crosses neighbour rebuilds and re-sorts
   EXPECT_GT(a.nl.builds, 1);
   test::expect_same_state(a, b);
+}
+
+// A state away from every default: all four model kernels, a sheared cell with one
+// strain-controlled component moving at a prescribed rate and two stress-controlled ones
+// (their own targets, cell mass and damping, an active rate cap), bonds made cohesive and
+// some broken, tangential springs loaded, non-default contact constants, density,
+// re-sort period and strain frame.
+Simulation nondefault_state(Integrator scheme) {
+  const Mat2 h{12, real(0.6), 0, 12};
+  Simulation sim = test::make_sim(h, test::grid_disks(12, 12, h, 1.5, 0.2, 0.3, 7));
+  sim.p.material.rho = real(1.25);
+  sim.model = {true, true, true, true};
+  sim.scheme = scheme;
+  sim.contact = {real(1000), real(800), real(0.4), real(1.5), real(0.15)};  // kn, kt, mu, F0, zeta
+  sim.cell.mode[0] = sim.cell.mode[3] = Control::Stress;
+  sim.cell.sigma_ext = {real(1.2), 0, 0, real(0.9)};
+  sim.cell.rate = {0, real(0.3), 0, 0};  // hdot_xy: the cell shears
+  sim.cell.mass = real(10);
+  sim.cell.damping = real(50);
+  sim.cell.max_strain_rate = real(0.004);
+  sim.sort_every = 3;
+  sim.initialize();
+  sim.dt = real(0.05) * sim.contact_time();
+  sim.run(300);
+  sim.make_contacts_cohesive();
+  sim.run(500);
+  return sim;
+}
+
+app::RunFrame nondefault_frame(const Simulation& sim) {
+  app::RunFrame f{"biaxial", Mat2{real(11.5), real(0.25), real(-0.125), real(12.5)}, {}};
+  for (int k = 0; k < 2 * sim.p.n; ++k) f.s0.push_back(0.01 * k - 0.37);
+  return f;
+}
+
+// Exact host copy of an int view (image counts), without narrowing.
+std::vector<int> ints(const View2<int>& v) {
+  auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), v);
+  std::vector<int> out;
+  for (size_t i = 0; i < v.extent(0); ++i) out.insert(out.end(), {h(i, 0), h(i, 1)});
+  return out;
+}
+
+void expect_same_mat(const Mat2& a, const Mat2& b, const char* what) {
+  EXPECT_EQ(a.xx, b.xx) << what;
+  EXPECT_EQ(a.xy, b.xy) << what;
+  EXPECT_EQ(a.yx, b.yx) << what;
+  EXPECT_EQ(a.yy, b.yy) << what;
+}
+
+// Every field that get_simulation restores, compared exactly.
+void expect_every_field_equal(const Simulation& a, const app::RunFrame& fa, const Simulation& b,
+                              const app::RunFrame& fb) {
+  using test::host;
+  const auto& p = a.p; const auto& q = b.p;
+  ASSERT_EQ(p.n, q.n);
+  EXPECT_EQ(host(p.s), host(q.s)); EXPECT_EQ(host(p.v), host(q.v));
+  EXPECT_EQ(host(p.a), host(q.a)); EXPECT_EQ(host(p.b), host(q.b));
+  EXPECT_EQ(host(p.s_ref), host(q.s_ref)); EXPECT_EQ(ints(p.image), ints(q.image));
+  EXPECT_EQ(host(p.theta), host(q.theta)); EXPECT_EQ(host(p.omega), host(q.omega));
+  EXPECT_EQ(host(p.alpha), host(q.alpha)); EXPECT_EQ(host(p.alpha3), host(q.alpha3));
+  EXPECT_EQ(host(p.radius), host(q.radius)); EXPECT_EQ(p.material.rho, q.material.rho);
+  EXPECT_EQ(host(p.force), host(q.force)); EXPECT_EQ(host(p.torque), host(q.torque));
+  EXPECT_EQ(host(p.gid), host(q.gid));
+
+  const auto& m = a.nl; const auto& n = b.nl;
+  EXPECT_EQ(m.n_pairs, n.n_pairs); EXPECT_EQ(m.builds, n.builds);
+  EXPECT_EQ(m.skin, n.skin); EXPECT_EQ(m.r_max, n.r_max);
+  expect_same_mat(m.h_ref, n.h_ref, "nl.h_ref");
+  EXPECT_EQ(host(m.offsets), host(n.offsets)); EXPECT_EQ(host(m.t_offsets), host(n.t_offsets));
+  EXPECT_EQ(host(m.pair_i), host(n.pair_i)); EXPECT_EQ(host(m.pair_j), host(n.pair_j));
+  EXPECT_EQ(host(m.t_pairs), host(n.t_pairs));
+  EXPECT_EQ(host(m.ft), host(n.ft)); EXPECT_EQ(host(m.cohesive), host(n.cohesive));
+  EXPECT_EQ(host(m.touching), host(n.touching)); EXPECT_EQ(host(m.fij), host(n.fij));
+
+  const auto& c = a.cell; const auto& d = b.cell;
+  expect_same_mat(c.h, d.h, "h"); expect_same_mat(c.hd, d.hd, "hd");
+  expect_same_mat(c.hdd, d.hdd, "hdd"); expect_same_mat(c.hddd, d.hddd, "hddd");
+  expect_same_mat(c.rate, d.rate, "rate"); expect_same_mat(c.sigma_ext, d.sigma_ext, "sigma_ext");
+  for (int k = 0; k < 4; ++k) EXPECT_EQ(c.mode[k], d.mode[k]) << "cell.mode " << k;
+  EXPECT_EQ(c.mass, d.mass); EXPECT_EQ(c.damping, d.damping); EXPECT_EQ(c.max_strain_rate, d.max_strain_rate);
+
+  EXPECT_EQ(a.contact.kn, b.contact.kn); EXPECT_EQ(a.contact.kt, b.contact.kt);
+  EXPECT_EQ(a.contact.mu, b.contact.mu); EXPECT_EQ(a.contact.f0, b.contact.f0);
+  EXPECT_EQ(a.contact.zeta, b.contact.zeta);
+  EXPECT_EQ(a.model.friction, b.model.friction); EXPECT_EQ(a.model.cohesion, b.model.cohesion);
+  EXPECT_EQ(a.model.rotation, b.model.rotation); EXPECT_EQ(a.model.damping, b.model.damping);
+  EXPECT_EQ(a.scheme, b.scheme); EXPECT_EQ(a.sort_every, b.sort_every);
+  EXPECT_EQ(a.dt, b.dt); EXPECT_EQ(a.time, b.time);
+  EXPECT_EQ(a.steps, b.steps); EXPECT_EQ(a.bonds_broken, b.bonds_broken);
+  expect_same_mat(a.last.stress_contact, b.last.stress_contact, "last.stress_contact");
+  expect_same_mat(a.last.stress_kinetic, b.last.stress_kinetic, "last.stress_kinetic");
+  EXPECT_EQ(a.last.contacts, b.last.contacts); EXPECT_EQ(a.last.cohesive, b.last.cohesive);
+  EXPECT_EQ(a.last.broken, b.last.broken); EXPECT_EQ(a.last.fn_sum, b.last.fn_sum);
+
+  EXPECT_EQ(fa.stage, fb.stage);
+  expect_same_mat(fa.h_ref, fb.h_ref, "frame.h_ref");
+  EXPECT_EQ(fa.s0, fb.s0);
+}
+
+// The state really is away from the defaults in everything the round trip must carry.
+void expect_nondefault(const Simulation& a) {
+  const Simulation d;
+  EXPECT_GT(a.bonds_broken, 0);
+  EXPECT_GT(a.last.cohesive, 0);
+  const auto ft = test::host(a.nl.ft), coh = test::host(a.nl.cohesive);
+  EXPECT_GT(std::count_if(ft.begin(), ft.end(), [](real x) { return x > 0; }), 0);
+  EXPECT_GT(std::count_if(ft.begin(), ft.end(), [](real x) { return x < 0; }), 0);
+  EXPECT_GT(std::count(coh.begin(), coh.end(), real(1)), 0);
+  EXPECT_GT(std::count(coh.begin(), coh.end(), real(0)), 0);
+  EXPECT_NE(a.cell.hd.xy, 0);                                 // prescribed rate
+  EXPECT_NE(a.cell.hd.xx, 0); EXPECT_NE(a.cell.hd.yy, 0);     // stress-controlled, moving
+  EXPECT_NE(a.cell.h.xx, a.cell.h.yy);
+  // The cap limits both stress-controlled rates: it acts in the continuation.
+  EXPECT_EQ(std::abs(a.cell.hd.xx), a.cell.max_strain_rate * std::abs(a.cell.h.xx));
+  EXPECT_NE(a.cell.mass, d.cell.mass); EXPECT_NE(a.cell.damping, d.cell.damping);
+  EXPECT_NE(a.p.material.rho, d.p.material.rho);
+  EXPECT_NE(a.contact.kt, d.contact.kt); EXPECT_NE(a.contact.mu, d.contact.mu);
+  EXPECT_NE(a.contact.f0, d.contact.f0); EXPECT_NE(a.contact.zeta, d.contact.zeta);
+  EXPECT_NE(a.sort_every, d.sort_every);
+  EXPECT_GT(a.nl.builds, 1);
+}
+
+class CheckpointNonDefault : public ::testing::TestWithParam<Integrator> {};
+
+// Decoding a checkpoint of a non-default state and encoding it again gives the same
+// bytes, every restored field equals the original, and the continued run repeats the
+// original bit for bit (rate cap, prescribed rate and stress control all acting).
+TEST_P(CheckpointNonDefault, EveryFieldRestoredAndBytesReproduced) {
+  Simulation a = nondefault_state(GetParam());
+  const app::RunFrame fa = nondefault_frame(a);
+  ASSERT_EQ(a.scheme, GetParam());
+  expect_nondefault(a);
+  Records r;
+  app::put_simulation(r, a, fa);
+  const std::string bytes = app::ckpt::encode(r);
+  Simulation b;
+  app::RunFrame fb;
+  app::get_simulation(app::ckpt::decode(bytes, "mem"), b, fb);
+  expect_every_field_equal(a, fa, b, fb);
+  Records r2;
+  app::put_simulation(r2, b, fb);
+  const std::string again = app::ckpt::encode(r2);
+  EXPECT_EQ(again.size(), bytes.size());
+  EXPECT_TRUE(again == bytes) << "re-encoded checkpoint differs";
+  a.run(400);
+  b.run(400);
+  test::expect_same_state(a, b);
+  expect_every_field_equal(a, fa, b, fb);
+}
+
+INSTANTIATE_TEST_SUITE_P(Integrators, CheckpointNonDefault, ::testing::Values(Integrator::Verlet, Integrator::Gear),
+                         [](const auto& info) { return info.param == Integrator::Verlet ? "Verlet" : "Gear"; });
+
+// Each model flag travels in its own place: all 16 combinations survive the round trip.
+TEST(Checkpoint, EveryModelFlagCombinationRestored) {
+  Simulation a = bonded_packing();
+  for (int mask = 0; mask < 16; ++mask) {
+    a.model = {(mask & 1) != 0, (mask & 2) != 0, (mask & 4) != 0, (mask & 8) != 0};
+    Records r;
+    app::put_simulation(r, a, app::RunFrame{});
+    Simulation b;
+    app::RunFrame fb;
+    app::get_simulation(app::ckpt::decode(app::ckpt::encode(r), "mem"), b, fb);
+    EXPECT_EQ(b.model.friction, a.model.friction) << mask;
+    EXPECT_EQ(b.model.cohesion, a.model.cohesion) << mask;
+    EXPECT_EQ(b.model.rotation, a.model.rotation) << mask;
+    EXPECT_EQ(b.model.damping, a.model.damping) << mask;
+  }
 }
 
 // A well-formed file (valid checksum) with an index out of range is still refused,

@@ -1,0 +1,218 @@
+// One snapshot format, one writer, one reader: a state written by the app's own writer
+// (app::write_state, what dem-biaxial writes) from a constructed Simulation is read by
+// the analysis reader (analysis::read_snapshot), and every column comes back: the
+// stored quantities exactly, the derived ones (real positions and velocities, the
+// fluctuation, branch vectors and forces) equal to their definitions. The cell is
+// sheared with both off-diagonal terms different, the particles are stored out of gid
+// order with image counts of both signs, and the pair list holds touching pairs (one
+// across the periodic boundary, cohesive and not, loaded springs of both signs) and a
+// pair that does not touch.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <utility>
+#include <vector>
+
+#include "simulation.hpp"
+#include "snapshot.hpp"
+#include "state.hpp"
+
+namespace {
+
+using dem::real;
+
+std::string temp_dir(const std::string& name) {
+  const auto d = std::filesystem::temp_directory_path() /
+                 ("dem-analysis-app-" + name + "-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d.string();
+}
+
+template <class V, class F>
+void fill(const V& v, F&& f) {
+  auto h = Kokkos::create_mirror_view(v);
+  for (size_t i = 0; i < v.extent(0); ++i) f(h, int(i));
+  Kokkos::deep_copy(v, h);
+}
+
+struct PairSpec {
+  int i, j;          // local indices
+  double ft;
+  int cohesive;
+};
+
+// Eight disks in a sheared cell. Pairs: (0,1) touching, (2,3) touching across the
+// boundary, (4,5) listed but apart, (6,7) touching; the partners are placed from their
+// real branch vector. Local index i holds gid perm[i].
+struct Constructed {
+  dem::Simulation sim;
+  app::RunFrame frame;
+  std::vector<PairSpec> pairs{{0, 1, 0.25, 1}, {2, 3, -0.125, 0}, {4, 5, 0.5, 1}, {6, 7, 0.0, 1}};
+  std::vector<int> perm{5, 2, 7, 0, 3, 6, 1, 4};
+};
+
+Constructed constructed() {
+  Constructed c;
+  dem::Simulation& sim = c.sim;
+  const dem::Mat2 h{real(10), real(1.5), real(-0.8), real(9)};
+  sim.cell.h = h;
+  sim.cell.hd = {real(0.01), real(-0.002), real(0.003), real(-0.02)};
+  sim.cell.hdd = {real(1e-4), real(2e-5), real(-3e-5), real(4e-4)};
+  sim.cell.hddd = {real(1e-6), real(-2e-6), real(3e-6), real(-4e-6)};
+  sim.contact = {real(1200), real(900), real(0.45), real(1.3), real(0.1)};
+  sim.steps = 12345;
+  sim.time = real(67.875);
+  sim.bonds_broken = 17;
+  sim.last.stress_contact = {real(1.1), real(0.07), real(0.07), real(0.95)};
+  sim.last.stress_kinetic = {real(0.001), real(-0.0005), real(-0.0005), real(0.002)};
+  const int n = 8;
+  sim.p = dem::Particles(n);
+  const dem::Mat2 hi = h.inverse();
+  // Centres: first members at chosen reduced positions, partners at a real branch vector.
+  const std::vector<dem::Vec2> first{{real(0.3), real(0.4)}, {real(0.97), real(0.5)},
+                                     {real(0.6), real(0.1)}, {real(0.2), real(0.8)}};
+  const std::vector<dem::Vec2> branch{{real(0.9), real(0.3)}, {real(0.8), real(-0.5)},
+                                      {real(1.4), real(0.2)}, {real(-0.2), real(1.0)}};
+  const std::vector<double> radius{0.55, 0.5, 0.6, 0.45, 0.4, 0.52, 0.58, 0.47};
+  std::vector<dem::Vec2> s(n);
+  for (int k = 0; k < 4; ++k) {
+    s[2 * k] = first[size_t(k)];
+    dem::Vec2 sj = first[size_t(k)] + hi * branch[size_t(k)];
+    sj.x -= std::floor(sj.x); sj.y -= std::floor(sj.y);
+    s[2 * k + 1] = sj;
+  }
+  fill(sim.p.s, [&](auto& v, int i) { v(i, 0) = s[size_t(i)].x; v(i, 1) = s[size_t(i)].y; });
+  fill(sim.p.v, [&](auto& v, int i) { v(i, 0) = real(0.001 * (i + 1)); v(i, 1) = real(-0.0007 * (i + 2)); });
+  fill(sim.p.a, [&](auto& v, int i) { v(i, 0) = real(1e-5 * i); v(i, 1) = real(-2e-5 * i); });
+  fill(sim.p.b, [&](auto& v, int i) { v(i, 0) = real(3e-7 * i); v(i, 1) = real(4e-7 * i); });
+  fill(sim.p.image, [&](auto& v, int i) { v(i, 0) = i % 3 - 1; v(i, 1) = 2 - i % 5; });
+  fill(sim.p.theta, [&](auto& v, int i) { v(i) = real(0.3 * i - 1); });
+  fill(sim.p.omega, [&](auto& v, int i) { v(i) = real(-0.02 * i + 0.01); });
+  fill(sim.p.radius, [&](auto& v, int i) { v(i) = real(radius[size_t(i)]); });
+  fill(sim.p.gid, [&](auto& v, int i) { v(i) = c.perm[size_t(i)]; });
+  auto& nl = sim.nl;
+  nl.n_pairs = int(c.pairs.size());
+  nl.pair_i = dem::View1<int>("pi", c.pairs.size());
+  nl.pair_j = dem::View1<int>("pj", c.pairs.size());
+  nl.ft = dem::View1<real>("ft", c.pairs.size());
+  nl.cohesive = dem::View1<int>("coh", c.pairs.size());
+  fill(nl.pair_i, [&](auto& v, int k) { v(k) = c.pairs[size_t(k)].i; });
+  fill(nl.pair_j, [&](auto& v, int k) { v(k) = c.pairs[size_t(k)].j; });
+  fill(nl.ft, [&](auto& v, int k) { v(k) = real(c.pairs[size_t(k)].ft); });
+  fill(nl.cohesive, [&](auto& v, int k) { v(k) = c.pairs[size_t(k)].cohesive; });
+  // Strain frame: a reference cell and unwrapped reference positions by gid.
+  c.frame.stage = "biaxial";
+  c.frame.h_ref = {real(10.25), real(1.25), real(-0.5), real(9.5)};
+  for (int g = 0; g < n; ++g) { c.frame.s0.push_back(0.11 * g - 0.3); c.frame.s0.push_back(0.9 - 0.13 * g); }
+  return c;
+}
+
+analysis::Mat2 eig(const dem::Mat2& m) {
+  analysis::Mat2 e;
+  e << m.xx, m.xy, m.yx, m.yy;
+  return e;
+}
+
+TEST(AppSnapshot, EveryColumnWrittenByTheAppIsReadByTheAnalysis) {
+  const Constructed c = constructed();
+  const dem::Simulation& sim = c.sim;
+  const std::string dir = temp_dir("columns");
+  app::write_state(dir + "/state", "eps01.00", sim, c.frame);
+  const analysis::Snapshot r = analysis::read_snapshot(dir + "/state/eps01.00");
+
+  // meta.toml: everything the analysis keeps.
+  EXPECT_EQ(r.label, "eps01.00");
+  EXPECT_EQ(r.stage, "biaxial");
+  EXPECT_EQ(r.step, 12345);
+  EXPECT_EQ(r.time, 67.875);
+  const analysis::Mat2 h = eig(sim.cell.h), h_ref = eig(c.frame.h_ref);
+  EXPECT_EQ(r.h, h);            // row-major: xy is row 0, column 1 (r = h s)
+  EXPECT_EQ(r.h_ref, h_ref);
+  EXPECT_NEAR((r.stress - eig(sim.last.stress())).norm(), 0, 1e-15);
+  EXPECT_EQ(r.kn, 1200); EXPECT_EQ(r.kt, 900); EXPECT_EQ(r.mu, 0.45); EXPECT_EQ(r.f0, 1.3);
+  EXPECT_EQ(r.bonds_broken, 17);
+  EXPECT_NEAR(r.eps11(), 1 - 10 / 10.25, 1e-15);
+  EXPECT_NEAR(r.eps22(), 1 - 9 / 9.5, 1e-15);
+
+  // particles.csv: by gid.
+  const int n = sim.p.n;
+  ASSERT_EQ(r.n(), n);
+  auto H = Kokkos::HostSpace();
+  auto s = Kokkos::create_mirror_view_and_copy(H, sim.p.s);
+  auto v = Kokkos::create_mirror_view_and_copy(H, sim.p.v);
+  auto im = Kokkos::create_mirror_view_and_copy(H, sim.p.image);
+  auto th = Kokkos::create_mirror_view_and_copy(H, sim.p.theta);
+  auto om = Kokkos::create_mirror_view_and_copy(H, sim.p.omega);
+  auto rad = Kokkos::create_mirror_view_and_copy(H, sim.p.radius);
+  for (int i = 0; i < n; ++i) {
+    const int g = c.perm[size_t(i)];
+    const analysis::Particle& q = r.p[size_t(g)];
+    EXPECT_EQ(q.gid, g);
+    const analysis::Vec2 si(s(i, 0), s(i, 1)), vi(v(i, 0), v(i, 1));
+    const analysis::Vec2 s0(c.frame.s0[size_t(2 * g)], c.frame.s0[size_t(2 * g + 1)]);
+    EXPECT_EQ(q.r, rad(i)) << g;
+    EXPECT_EQ(q.s, si) << g;
+    EXPECT_EQ(q.im, analysis::Int2(im(i, 0), im(i, 1))) << g;
+    EXPECT_EQ(q.s0, s0) << g;
+    EXPECT_EQ(q.theta, th(i)) << g;
+    EXPECT_EQ(q.omega, om(i)) << g;
+    EXPECT_NEAR((q.x - h * si).norm(), 0, 1e-13) << g;    // real position h s
+    EXPECT_NEAR((q.v - h * vi).norm(), 0, 1e-15) << g;    // real velocity h sdot (cell rate not included)
+    const analysis::Vec2 du = h * (si + q.im.cast<double>()) - h * s0;  // u - eps . r0, paper eq. 4
+    EXPECT_NEAR((q.du - du).norm(), 0, 1e-12) << g;
+  }
+
+  // contacts.csv: the touching pairs of the list, by gid, with their history.
+  std::map<std::pair<int, int>, const analysis::Contact*> got;
+  for (const auto& k : r.c) got[{k.i, k.j}] = &k;
+  EXPECT_EQ(r.c.size(), 3u);  // (4, 5) is listed but apart
+  for (const auto& ps : c.pairs) {
+    const int gi = c.perm[size_t(ps.i)], gj = c.perm[size_t(ps.j)];
+    const analysis::Vec2 si(s(ps.i, 0), s(ps.i, 1)), sj(s(ps.j, 0), s(ps.j, 1));
+    analysis::Vec2 ds = sj - si;
+    ds -= ds.array().round().matrix();
+    const analysis::Vec2 l = h * ds;
+    const double delta = rad(ps.i) + rad(ps.j) - l.norm();
+    const auto it = got.find({gi, gj});
+    if (delta < 0) {
+      EXPECT_EQ(it, got.end()) << gi << "-" << gj << " does not touch";
+      continue;
+    }
+    ASSERT_NE(it, got.end()) << gi << "-" << gj;
+    const analysis::Contact& k = *it->second;
+    EXPECT_NEAR((k.xi - h * si).norm(), 0, 1e-13);
+    EXPECT_NEAR((k.l - l).norm(), 0, 1e-13);
+    EXPECT_NEAR(k.fel, 1200 * delta, 1e-9);
+    EXPECT_NEAR(k.fn, 1200 * delta - (ps.cohesive ? 1.3 : 0.0), 1e-9);
+    EXPECT_EQ(k.ft, ps.ft);
+    EXPECT_EQ(k.cohesive, ps.cohesive != 0);
+  }
+  // The pair across the boundary: its reduced separation wraps.
+  {
+    const auto& ps = c.pairs[1];
+    EXPECT_GT(std::abs(s(ps.j, 0) - s(ps.i, 0)), 0.5);
+  }
+  std::filesystem::remove_all(dir);
+}
+
+// The analysis orders a run's states by the step written by the app, not by name.
+TEST(AppSnapshot, StatesListedInStepOrder) {
+  Constructed c = constructed();
+  const std::string dir = temp_dir("order");
+  c.sim.steps = 42;
+  app::write_state(dir + "/state", "eps01.00", c.sim, c.frame);
+  c.sim.steps = 7;
+  app::write_state(dir + "/state", "iso", c.sim, c.frame);
+  c.sim.steps = 100;
+  app::write_state(dir + "/state", "final", c.sim, c.frame);
+  EXPECT_EQ(analysis::list_states(dir), (std::vector<std::string>{"iso", "eps01.00", "final"}));
+  EXPECT_EQ(analysis::read_snapshot(dir + "/state/iso").step, 7);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
