@@ -6,11 +6,23 @@
 //   delta(t) = delta_eq + A cos(omega0 t),  omega0 = sqrt(kn / m_eff).
 // The overlap at a fixed time T is compared with this for dt, dt/2, dt/4, dt/8.
 //  - Velocity Verlet is second order: error ratio 4 per halving.
-//  - Gear 4-value, c = (1/6, 5/6, 1, 1/3): the local error of the positions is
-//    O(dt^4) (third-order predictor, corrector), so the global error is at least third
-//    order; the test asserts an observed order >= 2.7. (On this linear problem the
-//    amplification matrix of the scheme gives order 4: the dt^3 term of the global
-//    error cancels; the printout shows the measured ratios.)
+//  - Gear 4-value, c = (1/6, 5/6, 1, 1/3): on a general (nonlinear) problem the local
+//    error of the positions is O(dt^4), so the global error is third order. On this
+//    linear problem it is fourth order: the one-step (amplification) matrix M(omega dt)
+//    of the scheme on x'' = -omega^2 x has a principal root
+//      lambda = exp(i omega dt (1 + p (omega dt)^4 + ...)) (1 - q (omega dt)^6 + ...),
+//    i.e. a relative frequency error O(dt^4) and an amplitude error O(dt^5) per unit
+//    time (computed from M: the phase error per step falls 16-fold and |lambda| - 1
+//    64-fold per halving of omega dt), and its spurious roots are damped (|lambda| <
+//    1) and hardly excited, since the start is on the exact solution (at rest at the
+//    turning point, x''' = 0). So the error at a fixed time T is C dt^4 (1 + O(omega dt)):
+//    the observed order log2(e(dt) / e(dt/2)) is 4 + O(omega dt / (2 ln 2)), within
+//    0.12 of 4 at the coarsest omega dt = 0.157 if the O(omega dt) term's constant is
+//    below 1 (measured: 4.08, 4.05, 4.02, i.e. constant 0.7), and closer at each
+//    halving. The test requires [3.8, 4.2] at every halving. A corrector constant
+//    c0 = 19/120 (the 5-value scheme's) leaves the phase error at O(dt^4) but makes
+//    |lambda| - 1 O(dt^4.x) per step, an amplitude error of order about 3.5, outside the
+//    window; c1 = 4/5 or a wrong predictor coefficient drops it to 2 or less.
 // Also: a stress-controlled cell under an external load with no particle stress has a
 // constant acceleration, which both schemes integrate exactly.
 #include <gtest/gtest.h>
@@ -85,11 +97,15 @@ TEST(IntegratorOrder, VerletIsSecondOrder) {
   EXPECT_LT(e.back(), 1e-3 * kAmp);
 }
 
-TEST(IntegratorOrder, GearIsAtLeastThirdOrder) {
+TEST(IntegratorOrder, GearIsFourthOrderOnLinearOscillator) {
   double wdt = 0;
   const auto e = errors(Integrator::Gear, &wdt);
   report("Gear", e, wdt);
-  for (size_t k = 0; k + 1 < e.size(); ++k) EXPECT_GE(std::log2(e[k] / e[k + 1]), 2.7);
+  for (size_t k = 0; k + 1 < e.size(); ++k) {
+    const double order = std::log2(e[k] / e[k + 1]);
+    EXPECT_GE(order, 3.8) << "halving " << k;
+    EXPECT_LE(order, 4.2) << "halving " << k;
+  }
   EXPECT_LT(e.back(), 1e-6 * kAmp);
 }
 

@@ -7,13 +7,46 @@
 // separation speed is v0 times the decay over that half period:
 //   t_c = pi / (omega0 sqrt(1 - zeta^2)),  e = exp(-zeta pi / sqrt(1 - zeta^2)),
 //   omega0 = sqrt(kn / m_eff).
-// The integrators are checked against both to 0.5 % with dt = contact_time / 200.
-// Error budget: the damping force -gamma v_n jumps from 0 to gamma v0 when the contact
-// closes (and back when it opens), at a time a fixed step does not resolve, so the
-// impulse is off by O(gamma v0 dt) relative to m_eff v0: a relative error of order
-// zeta omega0 dt <= 0.3 pi / 200 = 4.7e-3 (omega0 dt <= pi/200 for this dt).
+// dt = contact_time / 200, so h = omega0 dt <= pi / 200 = 0.0157 (equal disks; smaller for
+// unequal ones, whose m_eff exceeds half the smallest mass).
+//
+// Restitution, to 0.5 %: the damping force -gamma v_n jumps from 0 to gamma v0 when the
+// contact closes (and back when it opens), at a time a fixed step does not resolve, so
+// the impulse is off by O(gamma v0 dt) relative to m_eff v0: a relative error of order
+// zeta h <= 0.3 pi / 200 = 4.7e-3.
+//
+// Duration, per scheme. In a linear system the duration does not depend on the entry
+// speed, so that first-order impulse error does not enter it; what does:
+//  - the switch-on and switch-off of the force inside a step: the acceleration jumps by
+//    2 zeta omega0 v at the crossing, which shifts the discrete trajectory by
+//    O(zeta omega0 v dt^2) in position (time shift zeta omega0 dt^2) and the velocity by
+//    up to 2 zeta omega0 v dt where delta is at most v dt (phase shift 2 zeta h^2); with
+//    the linear interpolation of the crossing between two steps (the in-contact side
+//    curves with delta'' = -2 zeta omega0 v at the crossing: time error <= zeta omega0
+//    dt^2) at most 3 zeta h^2 / omega0 per end, i.e. a relative error
+//      E_end = 6 zeta h^2 / pi  (both ends; 2.4e-5 at zeta 0.05, 1.4e-4 at zeta 0.3);
+//  - each scheme's error on the linear damped oscillator, from its one-step matrix:
+//    Gear: the principal root's frequency error is O(h^4) (4e-8 here: see
+//    test_integrator_order.cpp), with the damper at the predicted (third-order) velocity;
+//    Gear's bound is E_end + h^4.
+//    Velocity Verlet evaluates the damper at the half-step velocity v(t - dt/2), a first-
+//    order delay: the modified equation (m_eff - gamma dt/2) delta'' = -kn delta - gamma
+//    delta' has omega0 -> omega0 (1 + zeta h / 2) and t_c shorter by about zeta h / 2
+//    (2.4e-3 at zeta 0.3), plus its undamped phase error -h^2 / 24. The test computes the
+//    exact discrete duration pi dt / theta from the eigenvalues r e^(+-i theta) of the
+//    scheme's one-step matrix on this oscillator (the discrete solution is
+//    r^n sin(n theta + phi): consecutive zeros pi / theta steps apart) and requires the
+//    measured duration within E_end of it, and the error against the analytic t_c below
+//    |pi dt / theta / t_c - 1| + E_end.
+// A damping coefficient off by a factor 2 changes t_c by 19 % at zeta 0.3, a wrong m_eff
+// by 10 % or more; Verlet's damper taken at the full-step velocity would remove its
+// zeta h / 2 shift (2.4e-3, 17 times E_end).
+//
+// The head-on impact with friction and rotation on (NormalImpactFrictional) checks at
+// every step that no tangential force, torque or spin appears.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <ostream>
@@ -29,8 +62,38 @@ namespace {
 struct Impact {
   double e = 0, tc = 0;              // measured
   double e_exact = 0, tc_exact = 0;  // analytic
+  double h = 0, w0 = 0, dt = 0;      // omega0 dt, omega0, dt
   int contacts_seen = 0;
+  // Largest |f_t|, |torque|, |omega| over every step (both disks).
+  double max_ft = 0, max_torque = 0, max_spin = 0;
 };
+
+// Duration pi dt / theta of the contact in the discrete dynamics of velocity Verlet on
+// delta'' = -omega0^2 delta - 2 zeta omega0 delta' (damper at the half-step velocity):
+// the one-step matrix on (delta, v, a) has eigenvalues 0 and r e^(+-i theta), roots of
+// lambda^2 - T lambda + S, T its trace and S the sum of its principal 2 x 2 minors.
+double verlet_discrete_duration(double w0, double zeta, double dt) {
+  using S3 = std::array<double, 3>;
+  auto step = [&](S3 x) {
+    x[1] += dt / 2 * x[2];
+    x[0] += dt * x[1];
+    x[2] = -w0 * w0 * x[0] - 2 * zeta * w0 * x[1];
+    x[1] += dt / 2 * x[2];
+    return x;
+  };
+  double m[3][3];
+  for (int j = 0; j < 3; ++j) {
+    S3 e{};
+    e[j] = 1;
+    const S3 c = step(e);
+    for (int i = 0; i < 3; ++i) m[i][j] = c[i];
+  }
+  const double T = m[0][0] + m[1][1] + m[2][2];
+  const double S = m[0][0] * m[1][1] - m[0][1] * m[1][0] + m[0][0] * m[2][2] - m[0][2] * m[2][0] +
+                   m[1][1] * m[2][2] - m[1][2] * m[2][1];
+  const double theta = std::acos(T / (2 * std::sqrt(S)));
+  return kPi * dt / theta;
+}
 
 Impact run_impact(double zeta, double r1, double r2, Integrator scheme, bool friction_rotation = false) {
   const double L = 20, gap = 0.05, v0 = 1.0;  // approach speed v0
@@ -49,6 +112,9 @@ Impact run_impact(double zeta, double r1, double r2, Integrator scheme, bool fri
   const double w0 = std::sqrt(sim.contact.kn / meff);
   Impact out;
   out.tc_exact = kPi / (w0 * std::sqrt(1 - zeta * zeta));
+  out.h = w0 * sim.dt;
+  out.w0 = w0;
+  out.dt = sim.dt;
   out.e_exact = std::exp(-zeta * kPi / std::sqrt(1 - zeta * zeta));
 
   const Mat2 h = sim.cell.h;
@@ -70,6 +136,15 @@ Impact run_impact(double zeta, double r1, double r2, Integrator scheme, bool fri
   for (long k = 0; k < max_steps; ++k) {
     sim.step();
     if (sim.last.contacts > 0) ++out.contacts_seen;
+    {
+      const Snapshot sn = snapshot(sim.p, h);
+      const PairState st = pair_state(sim.nl, sim.p, 0, 1);
+      out.max_ft = std::max(out.max_ft, std::abs(st.ft));
+      for (int g = 0; g < 2; ++g) {
+        out.max_torque = std::max(out.max_torque, std::abs(sn.torque[g]));
+        out.max_spin = std::max(out.max_spin, std::abs(sn.omega[g]));
+      }
+    }
     double delta;
     overlap_and_vn(delta, vn);
     // Zero crossings of delta, linearly interpolated between steps.
@@ -102,15 +177,27 @@ class NormalImpact : public ::testing::TestWithParam<ImpactCase> {};
 TEST_P(NormalImpact, RestitutionAndDurationMatchDampedOscillator) {
   const ImpactCase c = GetParam();
   const Impact im = run_impact(c.zeta, c.r1, c.r2, c.scheme);
-  const double e_err = std::abs(im.e / im.e_exact - 1), t_err = std::abs(im.tc / im.tc_exact - 1);
+  const double e_err = std::abs(im.e / im.e_exact - 1), t_err = im.tc / im.tc_exact - 1;
+  const double e_end = 6 * c.zeta * im.h * im.h / kPi;
   RecordProperty("restitution_rel_error", std::to_string(e_err));
   RecordProperty("duration_rel_error", std::to_string(t_err));
-  std::printf("[impact] %s zeta=%.2f r=(%.3f,%.3f): e=%.6f (exact %.6f, rel err %.2e), "
-              "tc=%.6f (exact %.6f, rel err %.2e)\n",
-              c.scheme == Integrator::Gear ? "Gear  " : "Verlet", c.zeta, c.r1, c.r2, im.e, im.e_exact, e_err,
+  std::printf("[impact] %s zeta=%.2f r=(%.3f,%.3f) omega0 dt %.5f: e=%.6f (exact %.6f, rel err %.2e), "
+              "tc=%.8f (exact %.8f, rel err %+.3e)",
+              c.scheme == Integrator::Gear ? "Gear  " : "Verlet", c.zeta, c.r1, c.r2, im.h, im.e, im.e_exact, e_err,
               im.tc, im.tc_exact, t_err);
   EXPECT_LT(e_err, 5e-3);
-  EXPECT_LT(t_err, 5e-3);
+  if (c.scheme == Integrator::Gear) {
+    const double bound = e_end + std::pow(im.h, 4);
+    std::printf(", bound %.2e\n", bound);
+    EXPECT_LE(std::abs(t_err), bound);
+  } else {
+    const double t_map = verlet_discrete_duration(im.w0, c.zeta, im.dt);
+    const double map_err = t_map / im.tc_exact - 1;
+    std::printf(", one-step matrix %+.3e (|measured - matrix| %.2e, bound %.2e)\n", map_err,
+                std::abs(im.tc - t_map) / im.tc_exact, e_end);
+    EXPECT_LE(std::abs(im.tc - t_map) / im.tc_exact, e_end);
+    EXPECT_LE(std::abs(t_err), std::abs(map_err) + e_end);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -130,13 +217,27 @@ INSTANTIATE_TEST_SUITE_P(
       return name;
     });
 
-// A head-on impact produces no tangential force: with friction and rotation switched
-// on the result is the same and no spin is created.
+// A head-on impact produces no tangential force: with friction (mu = 0.5) and rotation
+// switched on, the tangential relative velocity is exactly zero at every step (centres on
+// one horizontal line, velocities along it), so the spring, the torques and the spins
+// must stay exactly 0 at every step, and the normal dynamics are those without friction
+// to round-off. A tangential slip taken from the normal velocity, a spring not reset, a
+// torque from the normal force or a spin term with the wrong pair order would all make
+// one of them nonzero.
 TEST(NormalImpactFrictional, HeadOnImpactCreatesNoSpin) {
   const Impact a = run_impact(0.3, 0.375, 0.625, Integrator::Gear, false);
-  const Impact b = run_impact(0.3, 0.375, 0.625, Integrator::Gear, true);
-  EXPECT_NEAR(a.e, b.e, 1e-12);
-  EXPECT_NEAR(a.tc, b.tc, 1e-12);
+  for (Integrator scheme : {Integrator::Gear, Integrator::Verlet}) {
+    SCOPED_TRACE(scheme == Integrator::Gear ? "Gear" : "Verlet");
+    const Impact b = run_impact(0.3, 0.375, 0.625, scheme, true);
+    EXPECT_GT(b.contacts_seen, 100);
+    EXPECT_EQ(b.max_ft, 0);
+    EXPECT_EQ(b.max_torque, 0);
+    EXPECT_EQ(b.max_spin, 0);
+    if (scheme == Integrator::Gear) {
+      EXPECT_NEAR(a.e, b.e, 1e-12);
+      EXPECT_NEAR(a.tc, b.tc, 1e-12);
+    }
+  }
 }
 
 // The dashpot's force, -2 zeta sqrt(kn m_eff) v_n along the normal, follows a change of
