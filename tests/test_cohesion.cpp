@@ -44,7 +44,7 @@ void set_velocities(Simulation& sim, Vec2 v0, Vec2 v1) {
 TEST(Cohesion, SettleBreakAndNoRebonding) {
   const double r0 = 0.45, r1 = 0.55, angle = 0.4;
   const Vec2 n = vec(std::cos(angle), std::sin(angle));
-  const double touch = r0 + r1 - 1e-6;  // just touching (delta = 1e-6 >= 0)
+  const double touch_overlap = 1e-6, touch = r0 + r1 - touch_overlap;  // just touching (delta >= 0)
   std::vector<Disk> d(2);
   d[0] = {9.0, 9.0, r0};
   d[1] = {9.0 + touch * n.x, 9.0 + touch * n.y, r1};
@@ -65,9 +65,25 @@ TEST(Cohesion, SettleBreakAndNoRebonding) {
   const double t_settle = 12 / (sim.contact.zeta * w0);  // amplitude e^-12 of the initial one
   sim.run(long(t_settle / sim.dt));
   PairGeometry g = geometry(sim);
-  std::printf("[cohesion] settled overlap %.8e, F0/kn = %.8e, rel err %.2e\n", g.delta, delta_eq,
-              std::abs(g.delta / delta_eq - 1));
-  EXPECT_NEAR(g.delta, delta_eq, 0.01 * delta_eq);
+  // Bound on what is left of the oscillation: from delta(0) = delta0 at rest,
+  //   delta(t) - delta_eq = (delta0 - delta_eq) e^(-zeta w0 t) (cos wd t + zeta / sqrt(1 -
+  //   zeta^2) sin wd t),  wd = w0 sqrt(1 - zeta^2),
+  // whose modulus is at most |delta0 - delta_eq| e^(-zeta w0 t) / sqrt(1 - zeta^2)
+  // (6.4e-6 delta_eq at zeta w0 t = 12). The discrete equilibrium is exactly kn delta = F0
+  // (a fixed point of the scheme: zero force at rest), and Gear's decay rate at
+  // w0 dt = 0.014 differs from zeta w0 by a relative O((w0 dt)^5) < 1e-9 per unit time:
+  // 1 % on top of the envelope covers it, and round-off in the 20 <d> cell (|h| eps = 4e-15
+  // in delta, 4e-12 relative) is far below. The bound is below the 1e-4 asked of it: a
+  // damper missing or with the wrong sign, or a cohesive force other than F0 (e.g. F0 / 2 or
+  // 2 F0, moving the equilibrium), miss it by orders of magnitude.
+  const double delta0 = touch_overlap;
+  const double envelope = std::abs(delta0 - delta_eq) * std::exp(-double(sim.contact.zeta) * w0 * sim.time) /
+                          std::sqrt(1 - double(sim.contact.zeta * sim.contact.zeta));
+  const double bound = 1.01 * envelope + 1e-12 * delta_eq;
+  std::printf("[cohesion] settled overlap %.10e, F0/kn = %.10e, rel err %.3e (bound %.3e, t = %.4f)\n", g.delta,
+              delta_eq, std::abs(g.delta / delta_eq - 1), bound / delta_eq, double(sim.time));
+  EXPECT_LT(bound, 1e-4 * delta_eq);
+  EXPECT_NEAR(g.delta, delta_eq, bound);
   EXPECT_EQ(sim.last.cohesive, 1);
   EXPECT_EQ(sim.bonds_broken, 0);
 

@@ -263,7 +263,31 @@ INSTANTIATE_TEST_SUITE_P(Kappa, StiffnessNumber, ::testing::Values(1e2, 1e3, 1e4
 // its invariant, |x| <= A0 / sqrt(1 - (omega dt)^2 / 4); Gear is dissipative there: no
 // growth) and the bond holds; at 1.1 x the limit the amplitude grows by more than 10x
 // (the bond breaks) within 200 steps; the limit measured by bisection on the kernels
-// equals the analytic one within 1 %.
+// equals the analytic one (the one-step matrix's) within 2e-3 relative.
+//
+// Why that resolution is reachable. Near the limit h* the one-step matrix has one
+// critical root: Gear, damped or not, a real root near -1 (a period-2 mode) whose
+// modulus is 1 + k (h / h* - 1) with k = 3.0 (zeta 0), 1.4 (0.1), 0.9 (0.5), the other
+// roots at |lambda| <= 0.86; Verlet, its pair of roots (undamped: both on the unit circle
+// below h* = 2, 1 + sqrt(8 eps) above; damped: a real root near -1 with k = 20 or more).
+// The measurement runs N = 4000 steps and compares the largest amplitude in
+// W2 = steps [N/4, N/2) with that in W4 = [3N/4, N): after N/4 = 1000 steps the other
+// Gear roots have decayed by 0.86^1000 = 1e-65, so both windows see the critical mode
+// alone and W4 / W2 = |lambda|^(N/2). The step is called unstable if the bond breaks or
+// W4 > 2 W2 (and W4 > 1e-6 A0, above the round-off of |h| eps = 4e-15 in delta, 2e-11 A0:
+// a strongly damped run that has decayed to round-off is stable). Below the limit
+// |lambda| <= 1 gives W4 <= W2 (Verlet's neutral oscillation: W4 = W2 up to the sampling
+// of its maxima, far below a factor 2), so no stable step is called unstable; above it,
+// the factor 2 is reached for k eps N / 2 > ln 2, eps > 3.9e-4 at the smallest k = 0.9
+// (the test checks this with the matrix: |lambda(h* (1 + 1e-3))|^(N/2) >= 2). The
+// misclassified band is thus (h*, h* (1 + 4e-4)), and the bisection (16 halvings of
+// [0.02, 1] or [0.3, 0.9] in dt / tc: 1.5e-5, 1e-4 of the smallest limit) ends within
+// 5e-4 of h*, inside 2e-3. The ratio W4 / W2 does not depend on how strongly the start
+// excites the critical mode, only that it is above the 1e-6 floor; the smooth start
+// (x''' = 0) excites Gear's period-2 mode weakly, which is why the earlier criterion,
+// growth to 5 A0, measured the zeta = 0.5 limit 0.6 % high. The measurement runs also set
+// Gear's third derivative to omega^3 A0 at the start, so that the mode is there at O(1)
+// whatever the start (the measured limits are the same with and without it).
 
 // The Gear limit of its amplification matrix on x'' = -h^2 x (dt = 1), by power
 // iteration and bisection (kernels/stability.cpp).
@@ -276,11 +300,14 @@ double damped_limit(Integrator scheme, double zeta) { return stable_omega_dt(sch
 
 struct PairRun {
   double max_amp_first = 0, max_amp_last = 0;  // max |delta - delta_eq| / A0 over the first / last quarter
+  double max_amp_second = 0;                   // ... over the second quarter (W2 above; the last is W4)
   bool broken = false;
   long steps = 0;
 };
 
-PairRun bonded_pair(Integrator scheme, double dt_fraction, long steps, double stop_amp = 1e300, double zeta = 0) {
+// kick: Gear's relative third derivative at the start, in units of omega^3 A0.
+PairRun bonded_pair(Integrator scheme, double dt_fraction, long steps, double stop_amp = 1e300, double zeta = 0,
+                    double kick = 0) {
   const double r = 0.5, kn = 1000, f0 = 1, delta_eq = f0 / kn, a0 = 0.2 * delta_eq;
   std::vector<Disk> d(2);
   d[0] = {10, 10, r};
@@ -293,6 +320,13 @@ PairRun bonded_pair(Integrator scheme, double dt_fraction, long steps, double st
   if (sim.make_contacts_cohesive() != 1) ADD_FAILURE() << "pair not bonded";
   sim.initialize();
   sim.dt = real(dt_fraction) * sim.contact_time();
+  if (kick != 0) {
+    const double w = std::sqrt(kn / (disk_mass(r) / 2));
+    auto b = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.p.b);
+    auto gid = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.p.gid);
+    for (int i = 0; i < 2; ++i) b(i, 0) += (gid(i) == 1 ? 0.5 : -0.5) * kick * w * w * w * a0 / 20;  // reduced
+    Kokkos::deep_copy(sim.p.b, b);
+  }
   PairRun out;
   for (long k = 0; k < steps; ++k) {
     sim.step();
@@ -301,6 +335,7 @@ PairRun bonded_pair(Integrator scheme, double dt_fraction, long steps, double st
     const double amp = std::abs(sim.last.fn_sum / kn - delta_eq) / a0;
     if (!std::isfinite(amp)) { out.broken = true; break; }
     if (k < steps / 4) out.max_amp_first = std::max(out.max_amp_first, amp);
+    if (k >= steps / 4 && k < steps / 2) out.max_amp_second = std::max(out.max_amp_second, amp);
     if (k >= steps - steps / 4) out.max_amp_last = std::max(out.max_amp_last, amp);
     if (amp > stop_amp) break;
   }
@@ -308,15 +343,22 @@ PairRun bonded_pair(Integrator scheme, double dt_fraction, long steps, double st
   return out;
 }
 
-// Bisection on the kernels: unstable when the amplitude reaches 5 A0 (or the bond
-// breaks) within 4000 steps.
+// Bisection on the kernels (criterion above): unstable when the bond breaks, or the
+// amplitude grows by more than 2x from W2 to W4 (and is above round-off), in 4000 steps.
 double measured_limit(Integrator scheme, double lo, double hi, double zeta = 0) {
-  for (int it = 0; it < 14; ++it) {
+  for (int it = 0; it < 16; ++it) {
     const double m = 0.5 * (lo + hi);
-    const PairRun r = bonded_pair(scheme, m, 4000, 5.0, zeta);
-    (r.broken || std::max(r.max_amp_first, r.max_amp_last) > 5.0 ? hi : lo) = m;
+    const PairRun r = bonded_pair(scheme, m, 4000, 1e3, zeta, 1.0);
+    const bool unstable = r.broken || r.steps < 4000 || (r.max_amp_last > 2 * r.max_amp_second && r.max_amp_last > 1e-6);
+    (unstable ? hi : lo) = m;
   }
   return 0.5 * (lo + hi);
+}
+
+// The premise of the resolution argument: 2000 steps at 1e-3 above the limit grow the
+// critical mode by at least 2 (from the one-step matrix).
+double growth_over_half_run(Integrator scheme, double zeta, double h_limit) {
+  return std::pow(linear_growth(scheme, h_limit * (1 + 1e-3), zeta), 2000);
 }
 
 TEST(TimeStepLimit, VerletBinaryContact) {
@@ -333,7 +375,8 @@ TEST(TimeStepLimit, VerletBinaryContact) {
   EXPECT_LE(below.max_amp_last, amp_bound * 1.001);
   EXPECT_LE(below.max_amp_first, amp_bound * 1.001);
   EXPECT_TRUE(above.broken || above.max_amp_last > 10);
-  EXPECT_NEAR(measured / limit, 1, 0.01);
+  EXPECT_GE(growth_over_half_run(Integrator::Verlet, 0, 2), 2);
+  EXPECT_NEAR(measured / limit, 1, 2e-3);
 }
 
 TEST(TimeStepLimit, GearBinaryContact) {
@@ -351,7 +394,8 @@ TEST(TimeStepLimit, GearBinaryContact) {
   EXPECT_LE(below.max_amp_last, below.max_amp_first);  // no growth (Gear damps below its limit)
   EXPECT_LE(below.max_amp_first, 1.5);
   EXPECT_TRUE(above.broken || above.max_amp_last > 10);
-  EXPECT_NEAR(measured / limit, 1, 0.01);
+  EXPECT_GE(growth_over_half_run(Integrator::Gear, 0, h_limit), 2);
+  EXPECT_NEAR(measured / limit, 1, 2e-3);
 }
 
 // With viscous normal damping the limits move: the damper's force depends on the
@@ -361,7 +405,7 @@ TEST(TimeStepLimit, GearBinaryContact) {
 // 1.810 (zeta 0.1), 1.236 (zeta 0.5), against 2. As dt / tc: Gear 0.348 and 0.153,
 // Verlet 0.576 and 0.393.
 // Criterion: the limit measured on the kernels (bisection, as above) equals the linear
-// map's within 1 %. (Consequence for packings: Gear with zeta = 0.5 at dt = tc / 10
+// map's within 2e-3 (resolution argument above). (Consequence for packings: Gear with zeta = 0.5 at dt = tc / 10
 // exceeds its limit for the packing's highest modes, omega_max ~ 2.5 omega_pair; a
 // 64-disk packing then never settles, with kinetic / elastic energy stuck near 0.3.)
 struct DampedLimitCase {
@@ -377,9 +421,12 @@ TEST_P(TimeStepLimitDamped, MeasuredLimitMatchesLinearMap) {
   const DampedLimitCase c = GetParam();
   const double h_limit = damped_limit(c.scheme, c.zeta), limit = h_limit / kPi;
   const double measured = measured_limit(c.scheme, 0.02, 1.0, c.zeta);
-  std::printf("[stability] %s pair, zeta %.2f: limit omega dt %.4f (dt/tc %.4f) from the linear map, measured dt/tc "
-              "%.4f\n", c.scheme == Integrator::Gear ? "Gear" : "Verlet", c.zeta, h_limit, limit, measured);
-  EXPECT_NEAR(measured / limit, 1, 0.01);
+  const double g = growth_over_half_run(c.scheme, c.zeta, h_limit);
+  std::printf("[stability] %s pair, zeta %.2f: limit omega dt %.5f (dt/tc %.5f) from the linear map, measured dt/tc "
+              "%.5f (rel %+.1e); growth over 2000 steps at 1e-3 above %.3g\n", c.scheme == Integrator::Gear ? "Gear" : "Verlet",
+              c.zeta, h_limit, limit, measured, measured / limit - 1, g);
+  EXPECT_GE(g, 2);
+  EXPECT_NEAR(measured / limit, 1, 2e-3);
   if (c.scheme == Integrator::Gear) EXPECT_LT(h_limit, std::sqrt(2.0));  // damping lowers Gear's limit
 }
 
@@ -505,8 +552,19 @@ INSTANTIATE_TEST_SUITE_P(
 // is exactly F0 (delta -> 0+). Criteria: the largest tension before the break equals F0
 // within 1 % (the stretch takes 20 time units: dynamic and viscous parts of order
 // 1e-3 F0); exactly one bond breaks; the two others, unloaded, settle back at
-// delta = F0 / kn within 1 %. F0 = 0: no bond, no tension beyond the damper's pull
-// (2 zeta sqrt(kn m_eff) x the opening speed).
+// delta = F0 / kn within 1e-4 relative. That bound: after the break the three disks form
+// a free chain of two bonded contacts (springs kn with dashpots 2 zeta sqrt(kn m_eff)),
+// whose slower internal mode has omega^2 >= kn / m_max and, with dashpots close to
+// proportional to the springs (gamma = alpha kn, alpha = 2 zeta / omega_pair), a decay
+// rate alpha omega^2 / 2 >= zeta omega_low^2 / omega_pair,max, about 0.5 x 32^2 / 51 = 10
+// per time unit; from the break (initial amplitude F0 / kn: the tension F0 is released)
+// to the measurement the chain has 7 time units (2 more of stretching with the broken
+// contact opening, 5 at rest), a residual below e^-50 of F0 / kn. What is left is the
+// fixed point kn delta = F0 of the scheme and round-off (|h| eps = 7e-16 in delta, below
+// 1e-12 relative at F0 = 1), so 1e-4 is a bound with a wide margin; a cohesive force
+// other than F0, a bond that keeps a trace of the broken contact or a wrong m_eff in the
+// damper's scale (which slows the decay) would break it. F0 = 0: no bond, no tension
+// beyond the damper's pull (2 zeta sqrt(kn m_eff) x the opening speed).
 class CohesionRange : public ::testing::TestWithParam<double> {};
 
 TEST_P(CohesionRange, BondedRingBreaksAtF0) {
@@ -556,15 +614,16 @@ TEST_P(CohesionRange, BondedRingBreaksAtF0) {
   }
   std::sort(overlaps.begin(), overlaps.end());
   std::printf("[stability] cohesion F0 = %g: opened after %.2f time units, max tension %.6g (F0 %g), bonds broken %ld, "
-              "remaining overlaps %.6g %.6g (F0/kn %.6g)\n",
-              f0, (k_break + 1) * double(sim.dt), t_max, f0, sim.bonds_broken, overlaps[1], overlaps[2], f0 / kn);
+              "remaining overlaps %.10g %.10g (F0/kn %.6g, rel err %.1e %.1e)\n",
+              f0, (k_break + 1) * double(sim.dt), t_max, f0, sim.bonds_broken, overlaps[1], overlaps[2], f0 / kn,
+              f0 > 0 ? overlaps[1] / (f0 / kn) - 1 : 0.0, f0 > 0 ? overlaps[2] / (f0 / kn) - 1 : 0.0);
   if (f0 > 0) {
     EXPECT_NEAR(t_max / f0, 1, 0.01);
     EXPECT_EQ(sim.bonds_broken, 1);
     EXPECT_EQ(sim.last.cohesive, 2);
     EXPECT_LT(overlaps[0], 0);
-    EXPECT_NEAR(overlaps[1] / (f0 / kn), 1, 0.01);
-    EXPECT_NEAR(overlaps[2] / (f0 / kn), 1, 0.01);
+    EXPECT_NEAR(overlaps[1] / (f0 / kn), 1, 1e-4);
+    EXPECT_NEAR(overlaps[2] / (f0 / kn), 1, 1e-4);
   } else {
     const double m_max = disk_mass(0.55), m_eff = m_max / 2;  // the largest m_eff bounds the damper
     EXPECT_LE(t_max, 2 * zeta * std::sqrt(kn * m_eff) * v * 1.5);
