@@ -10,7 +10,7 @@ endif()
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
-add_library(dem_app STATIC scene.cpp summary.cpp state_meta.cpp state.cpp signals.cpp run.cpp)
+add_library(dem_app STATIC scene.cpp summary.cpp state_meta.cpp state.cpp signals.cpp measures.cpp run.cpp)
 # toml++ is used only in these files, which include no Kokkos: under nvcc_wrapper (CUDA
 # builds) they are compiled by the host compiler alone, since nvcc cannot parse toml++.
 dem_host_only(scene.cpp summary.cpp state_meta.cpp)

@@ -15,6 +15,7 @@
 #include "block_reduce.hpp"
 #include "checkpoint.hpp"
 #include "files.hpp"
+#include "measures.hpp"
 #include "signals.hpp"
 #include "simulation.hpp"
 #include "stability.hpp"
@@ -30,21 +31,6 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-// Free functions, not members: nvcc allows no device lambda in a private member function.
-// Summed in a fixed order: the cell's mass is set from the total mass, so the dynamics
-// must not depend on how the threads split the sum.
-double total_mass(const dem::Particles& p) {
-  auto rad = p.radius;
-  const dem::DiskMaterial mat = p.material;
-  return dem::ordered_sum<double>("dem::total_mass", p.n,
-                                  KOKKOS_LAMBDA(int i, double& acc) { acc += mat.mass(rad(i)); });
-}
-double solid_area(const dem::Particles& p) {
-  auto rad = p.radius;
-  return dem::ordered_sum<double>("dem::solid_area", p.n,
-                                  KOKKOS_LAMBDA(int i, double& acc) { acc += M_PI * rad(i) * rad(i); });
-}
-
 struct Row {
   std::string stage;
   long step;
@@ -56,7 +42,8 @@ struct Row {
 
 const char* kHeader =
     "# strains: engineering, from the strain reference (start of biaxial loading; initial cell before), "
-    "compression positive; stresses in units of sigma0, compression positive\n"
+    "compression positive; stresses in units of sigma0, compression positive; time in t* = <d> sqrt(rho / sigma0); "
+    "ke in sigma0 <d>^2\n"
     "stage,step,time,eps11,eps22,epsv,s11,s22,s12,q_over_s0,e,z,z_no_rattlers,n_contacts,n_cohesive,n_broken,ke\n";
 
 // Row <-> the numbers a checkpoint keeps of it.
@@ -95,8 +82,12 @@ class Runner {
     if (opt_.resume) {
       restore(*opt_.resume);
     } else {
-      if (!sc_.from_state.empty()) read_state(sc_.from_state, sim_, frame_);
-      else generate();
+      if (!sc_.from_state.empty()) {
+        read_state(sc_.from_state, sim_, frame_);
+        check_state_units();
+      } else {
+        generate();
+      }
       configure_numerics();
     }
     ensure_writable_dir(opt_.outdir);
@@ -127,10 +118,11 @@ class Runner {
     std::vector<double> r(static_cast<size_t>(n));
     double dsum = 0;
     for (auto& x : r) { x = rmin + (rmax - rmin) * U(rng); dsum += 2 * x; }
-    const double scale = n / dsum;  // sample mean diameter exactly 1
+    const double scale = n / dsum * sc_.mean_diameter;  // sample mean diameter <d>
     for (auto& x : r) x *= scale;
     const double pitch = sc_.grid_spacing * 2 * rmax * scale;
     sim_.p = dem::Particles(n);
+    sim_.p.material.rho = real(sc_.density);
     auto s = Kokkos::create_mirror_view(sim_.p.s);
     auto rad = Kokkos::create_mirror_view(sim_.p.radius);
     for (int i = 0; i < n; ++i) {
@@ -145,16 +137,33 @@ class Runner {
     double as = 0;
     for (double x : r) as += M_PI * x * x;
     const double side = std::sqrt(as / 0.9) * std::min(nx, ny) / std::max(nx, ny);
-    if (side < 2 * (2 * rmax * scale + sc_.skin))
+    if (side < 2 * (2 * rmax * scale + sc_.skin * sc_.mean_diameter))
       throw SceneError(sc_.file + ": [sample] n: " + std::to_string(n) +
                        " particles make a cell smaller than two particle diameters plus skin once compressed");
+  }
+
+  // A state's disks must be in the scene's units: its density and mean diameter are the
+  // scene's [sample] density and mean_diameter (the units of every other scene value).
+  void check_state_units() const {
+    auto rad = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim_.p.radius);
+    double dsum = 0;
+    for (int i = 0; i < sim_.p.n; ++i) dsum += 2 * double(rad(i));
+    const double d = dsum / sim_.p.n, rho = double(sim_.p.material.rho);
+    const auto refuse = [&](const char* key, const char* what, double scene, double state) {
+      const int at = sc_.line_of(std::string("sample.") + key);
+      throw SceneError(fmt::format("{}{}: [sample] {}: the scene's {} {} differs from the state's {} ({}); set it to "
+                                   "the state's", sc_.file, at ? ":" + std::to_string(at) : "", key, what, scene,
+                                   state, sc_.from_state));
+    };
+    if (std::abs(rho / sc_.density - 1) > 1e-6) refuse("density", "density", sc_.density, rho);
+    if (std::abs(d / sc_.mean_diameter - 1) > 1e-6) refuse("mean_diameter", "mean diameter", sc_.mean_diameter, d);
   }
 
   void configure_numerics() {
     sim_.contact.kn = real(sc_.kappa * sc_.sigma0);
     sim_.contact.kt = real(sim_.contact.kn / sc_.kn_over_kt);
     sim_.scheme = sc_.integrator == "verlet" ? dem::Integrator::Verlet : dem::Integrator::Gear;
-    sim_.nl.skin = real(sc_.skin);
+    sim_.nl.skin = real(sc_.skin * sc_.mean_diameter);
     sim_.sort_every = sc_.sort_every;
     sim_.dt = real(sc_.dt_fraction) * sim_.contact_time();
     check_time_step();
@@ -246,12 +255,13 @@ class Runner {
       sim_.cell.rate = Mat2{};
       sim_.initialize();
     }
-    const long steps = long(std::ceil(sc_.shake_time / sim_.dt));
+    const double t_unit = sc_.time_unit();
+    const long steps = long(std::ceil(sc_.shake_time * t_unit / sim_.dt));
     const long every = std::max(1L, steps / 20);
     while (stage_step_ < steps) {
       stage_step_ += advance(std::min(steps - stage_step_, every - stage_step_ % every));
       if (stage_step_ % every == 0) record();
-      progress(fmt::format("t {:.1f} / {:.1f}", double(stage_step_) * sim_.dt, sc_.shake_time),
+      progress(fmt::format("t {:.1f} / {:.1f}", double(stage_step_) * sim_.dt / t_unit, sc_.shake_time),
                double(stage_step_) / steps);
       step_done();
     }
@@ -276,7 +286,7 @@ class Runner {
       vel[2 * i] -= mx / msum; vel[2 * i + 1] -= my / msum;
       v2 += vel[2 * i] * vel[2 * i] + vel[2 * i + 1] * vel[2 * i + 1];
     }
-    const double f = sc_.shake_velocity / std::sqrt(v2 / n);
+    const double f = sc_.shake_velocity * sc_.mean_diameter / sc_.time_unit() / std::sqrt(v2 / n);
     const Mat2 hi = sim_.cell.h.inverse();
     auto v = Kokkos::create_mirror_view(sim_.p.v);
     for (int i = 0; i < n; ++i) {
@@ -307,7 +317,7 @@ class Runner {
     if (stage_step_ % 2000 == 0) record();
     progress(fmt::format("|S/s0-1| {:.1e} ke/el {:.1e} unb {:.1e}", ds, ker, unb), -1);
     if (ds < sc_.stress_tolerance && ker < sc_.ke_ratio && unb < sc_.unbalanced) return true;
-    if (double(sim_.time) - stage_t0_ > sc_.max_time) {
+    if (double(sim_.time) - stage_t0_ > sc_.max_time * sc_.time_unit()) {
       log(fmt::format("{}: equilibrium criteria not met after time {} (|S/s0-1| {:.2e}, ke/el {:.2e}, unb {:.2e}); "
                       "continuing", stage_, sc_.max_time, ds, ker, unb));
       return true;
@@ -322,7 +332,7 @@ class Runner {
       sim_.model = {false, false, false, true};
       sim_.contact.mu = 0; sim_.contact.f0 = 0; sim_.contact.zeta = real(sc_.zeta);
       stress_control_cell(true, sc_.cell_mass, sc_.cell_damping);
-      sim_.cell.max_strain_rate = real(sc_.max_strain_rate);
+      sim_.cell.max_strain_rate = real(sc_.max_strain_rate / sc_.time_unit());
       sim_.initialize();
     }
     settle();
@@ -338,7 +348,7 @@ class Runner {
     if (fresh) {
       sim_.model = {true, sc_.cohesion > 0, true, sc_.zeta > 0};
       sim_.contact.mu = real(sc_.mu);
-      sim_.contact.f0 = real(sc_.cohesion * sc_.sigma0);  // <d> = 1
+      sim_.contact.f0 = real(sc_.cohesion * sc_.mean_diameter * sc_.sigma0);
       sim_.contact.zeta = real(sc_.zeta);
       if (frame_.stage == "biaxial") {
         sim_.initialize();
@@ -364,7 +374,7 @@ class Runner {
     std::sort(snaps.begin(), snaps.end());
     if (fresh) {
       stress_control_cell(false, sc_.biaxial_cell_mass, sc_.biaxial_cell_damping);
-      sim_.cell.rate.xx = real(-sc_.inertial_number * frame_.h_ref.xx);  // I = epsdot <d> sqrt(rho/sigma0)
+      sim_.cell.rate.xx = real(-sc_.strain_rate(sc_.inertial_number) * frame_.h_ref.xx);
       sim_.cell.apply_rates();
       next_snap_ = 0;
       next_out_ = 0;
@@ -527,10 +537,10 @@ class Runner {
         stage_, sim_.steps, double(sim_.time), cause, sc_.dt_fraction, opt_.outdir));
   }
 
-  // Steps of loading that surely leave eps11 below `target` (eps11 grows by I dt a step;
-  // one step short for rounding), at least one.
+  // Steps of loading that surely leave eps11 below `target` (eps11 grows by epsdot dt a
+  // step; one step short for rounding), at least one.
   long steps_before(double target) const {
-    const double de = sc_.inertial_number * double(sim_.dt);
+    const double de = sc_.strain_rate(sc_.inertial_number) * double(sim_.dt);
     if (!(de > 0)) return 1;
     return std::max(1L, long(std::min(1e9, std::floor((target - eps11()) / de))) - 1);
   }
@@ -542,7 +552,7 @@ class Runner {
     Row r;
     r.stage = stage_;
     r.step = sim_.steps;
-    r.time = double(sim_.time);
+    r.time = double(sim_.time) / sc_.time_unit();
     r.eps11 = eps11();
     r.eps22 = 1 - double(sim_.cell.h.yy / frame_.h_ref.yy);
     r.epsv = r.eps11 + r.eps22;
@@ -550,14 +560,14 @@ class Runner {
     r.s11 = st.xx / sc_.sigma0; r.s22 = st.yy / sc_.sigma0;
     r.s12 = 0.5 * (st.xy + st.yx) / sc_.sigma0;
     r.q = r.s11 - r.s22;
-    r.e = double(sim_.cell.area()) / solid_area_ - 1;
+    r.e = void_ratio(double(sim_.cell.area()), solid_area_);
     const auto co = dem::coordination(sim_.p, sim_.nl, sim_.model.friction && sim_.contact.mu > 0 ? 2 : 3);
     r.z = double(co.z); r.z_nr = double(co.z_no_rattlers);
     r.contacts = co.contacts;
     r.cohesive = sim_.last.cohesive;
     r.broken = sim_.bonds_broken;
     const auto en = dem::energies(sim_.p, sim_.nl, sim_.cell, sim_.contact);
-    r.ke = double(en.kinetic_translation + en.kinetic_rotation);
+    r.ke = double(en.kinetic_translation + en.kinetic_rotation) / (sc_.sigma0 * sc_.mean_diameter * sc_.mean_diameter);
     return r;
   }
 
@@ -604,34 +614,22 @@ class Runner {
     SummaryFields sum{{"particles", int64_t(sim_.p.n)},
                       {"iso.e", iso_.e}, {"iso.z", iso_.z}, {"iso.z_no_rattlers", iso_.z_nr},
                       {"iso.s11", iso_.s11}, {"iso.s22", iso_.s22}};
-    // Residual: mean q over the last quarter of the strain range.
-    std::vector<const Row*> bx;
-    for (const auto& r : rows_) if (r.stage == "biaxial") bx.push_back(&r);
-    if (!bx.empty()) {
-      const double e_end = bx.back()->eps11, e_q = 0.75 * e_end;
-      double qs = 0; int nq = 0;
-      for (auto* r : bx) if (r->eps11 >= e_q) { qs += r->q; ++nq; }
-      const double qres = nq ? qs / nq : 0;
-      // Onset: first strain after the peak where q, averaged over a 0.5 % strain window,
-      // has come down to within 10 % of the drop from peak to residual.
-      double onset = e_end;
-      for (size_t a = 0; a < bx.size(); ++a) {
-        if (bx[a]->eps11 <= peak_eps_) continue;
-        double qs_w = 0; int nw = 0;
-        for (auto* r : bx)
-          if (std::abs(r->eps11 - bx[a]->eps11) <= 0.0025) { qs_w += r->q; ++nw; }
-        if (qs_w / nw - qres <= 0.1 * (peak_q_ - qres)) { onset = bx[a]->eps11; break; }
-      }
-      const Row& f = *bx.back();
-      sum.insert(sum.end(), {{"peak.eps11", peak_eps_}, {"peak.q_over_s0", peak_q_},
-                             {"residual.q_over_s0", qres}, {"residual.onset_eps11", onset},
+    std::vector<CurvePoint> curve;
+    const Row* last = nullptr;
+    for (const auto& r : rows_)
+      if (r.stage == "biaxial") { curve.push_back({r.eps11, r.q}); last = &r; }
+    if (last) {
+      const CurveMeasures m = curve_measures(curve);
+      const Row& f = *last;
+      sum.insert(sum.end(), {{"peak.eps11", m.peak_eps11}, {"peak.q_over_s0", m.peak_q},
+                             {"residual.q_over_s0", m.residual_q}, {"residual.onset_eps11", m.onset_eps11},
                              {"final.eps11", f.eps11}, {"final.eps22", f.eps22}, {"final.epsv", f.epsv},
                              {"final.e", f.e}, {"final.z", f.z}, {"final.z_no_rattlers", f.z_nr},
                              {"final.q_over_s0", f.q}, {"final.n_cohesive", int64_t(f.cohesive)},
                              {"final.n_broken", int64_t(f.broken)},
                              {"control.lateral_stress_error_max", lateral_err_max_}});
     }
-    sum.insert(sum.end(), {{"wall_seconds", wall}, {"steps", int64_t(sim_.steps)}, {"dt", double(sim_.dt)},
+    sum.insert(sum.end(), {{"wall_seconds", wall}, {"steps", int64_t(sim_.steps)}, {"dt", double(sim_.dt) / sc_.time_unit()},
                            {"particle_steps_per_second", wall > 0 ? double(sim_.steps) * sim_.p.n / wall : 0.0},
                            {"backend", std::string(dem::ExecSpace::name())},
                            {"threads", int64_t(dem::ExecSpace().concurrency())},

@@ -147,11 +147,13 @@ Scene parse_scene(const std::string& text, const std::string& path) {
 
   const double inf = HUGE_VAL;
   long n = sc.n, seed = sc.seed, sort_every = sc.sort_every;
-  auto* s = rd.section(root, "sample", {"n", "r_ratio", "seed", "grid_spacing"});
+  auto* s = rd.section(root, "sample", {"n", "r_ratio", "seed", "grid_spacing", "mean_diameter", "density"});
   rd.integer(s, "sample", "n", n, 2, 100000000);
   rd.number(s, "sample", "r_ratio", sc.r_ratio, 1, 100);
   rd.integer(s, "sample", "seed", seed, 0, 1L << 62);
   rd.number(s, "sample", "grid_spacing", sc.grid_spacing, 1, 100);
+  rd.number(s, "sample", "mean_diameter", sc.mean_diameter, 1e-6, 1e6);
+  rd.number(s, "sample", "density", sc.density, 1e-6, 1e6);
 
   auto* c = rd.section(root, "contact", {"kappa", "kn_over_kt", "zeta"});
   rd.number(c, "contact", "kappa", sc.kappa, 0, inf, true);

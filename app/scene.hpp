@@ -1,6 +1,9 @@
 // A biaxial scene: every parameter of the protocol, read from TOML and validated.
-// All quantities are in the reduced units of SPEC.md (<d> = sigma0 = rho = 1).
+// Quantities are in the units the scene sets: length <d> ([sample] mean_diameter),
+// density rho ([sample] density), stress sigma0 ([compress] sigma0); times in
+// t* = <d> sqrt(rho / sigma0), speeds in <d> / t*. All three default to 1 (SPEC.md).
 #pragma once
+#include <cmath>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -28,6 +31,8 @@ struct Scene {
   double r_ratio = 5.0 / 3.0;   // r_max / r_min, radii uniform in [r_min, r_max], <d> = 1
   long seed = 1;
   double grid_spacing = 1.1;    // grid pitch in units of the largest diameter
+  double mean_diameter = 1;     // <d>, the unit of length
+  double density = 1;           // rho, 2D density (mass per unit area)
 
   // [contact]
   double kappa = 1000;          // kn / (sigma0 <d>)
@@ -71,6 +76,12 @@ struct Scene {
 
   // [start]
   std::string from_state;       // a state/ snapshot folder: skip preparation
+
+  // The time unit t* = <d> sqrt(rho / sigma0) and the strain rate of an inertial number
+  // I = epsdot t* (SPEC.md). Exact powers of two in <d>, rho, sigma0 scale every
+  // dimensional quantity exactly, so a run's dimensionless output is bit-identical.
+  double time_unit() const { return mean_diameter * std::sqrt(density / sigma0); }
+  double strain_rate(double inertial) const { return inertial / time_unit(); }
 
   // [output]
   double progress_seconds = 10; // log period when stderr is not a terminal

@@ -114,6 +114,7 @@ void write_state(const std::string& dir, const std::string& label, const dem::Si
   meta.h_ref = mat4(frame.h_ref); meta.stress = mat4(sim.last.stress());
   meta.kn = double(sim.contact.kn); meta.kt = double(sim.contact.kt);
   meta.mu = double(sim.contact.mu); meta.f0 = double(sim.contact.f0);
+  meta.density = double(p.material.rho);
 
   const std::string final_dir = dir + "/" + label;
   const std::string tmp = dir + "/." + label + ".tmp";
@@ -134,6 +135,7 @@ void read_state(const std::string& dir, dem::Simulation& sim, RunFrame& frame) {
 
   sim.p = dem::Particles(n);
   auto& p = sim.p;
+  p.material.rho = real(meta.density);
   auto s = Kokkos::create_mirror_view(p.s); auto v = Kokkos::create_mirror_view(p.v);
   auto a = Kokkos::create_mirror_view(p.a); auto b = Kokkos::create_mirror_view(p.b);
   auto img = Kokkos::create_mirror_view(p.image);

@@ -1,5 +1,6 @@
 #include "state_meta.hpp"
 
+#include <cmath>
 #include <sstream>
 #include <stdexcept>
 
@@ -32,7 +33,7 @@ std::string format_meta(const StateMeta& m) {
                    {"h", array_of(m.h)}, {"hd", array_of(m.hd)}, {"hdd", array_of(m.hdd)},
                    {"hddd", array_of(m.hddd)}, {"h_ref", array_of(m.h_ref)},
                    {"stress", array_of(m.stress)}, {"kn", m.kn},
-                   {"kt", m.kt}, {"mu", m.mu}, {"f0", m.f0}};
+                   {"kt", m.kt}, {"mu", m.mu}, {"f0", m.f0}, {"density", m.density}};
   std::ostringstream ms;
   ms << meta << "\n";
   return ms.str();
@@ -57,6 +58,8 @@ StateMeta read_meta(const std::string& file) {
   m.step = meta["step"].value_or(int64_t(0));
   m.time = meta["time"].value_or(0.0);
   m.bonds_broken = meta["bonds_broken"].value_or(int64_t(0));
+  m.density = meta["density"].value_or(1.0);
+  if (!(m.density > 0) || !std::isfinite(m.density)) throw std::runtime_error(file + ": density: must be positive");
   return m;
 }
 

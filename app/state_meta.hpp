@@ -17,6 +17,7 @@ struct StateMeta {
   int64_t bonds_broken = 0;
   Mat4 h{}, hd{}, hdd{}, hddd{}, h_ref{}, stress{};
   double kn = 0, kt = 0, mu = 0, f0 = 0;
+  double density = 1;  // rho of the disks (states written before it was kept: 1)
 };
 
 std::string format_meta(const StateMeta& m);
