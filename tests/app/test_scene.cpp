@@ -2,31 +2,15 @@
 // non-zero and writes nothing.
 #include <gtest/gtest.h>
 
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
 #include <string>
 
+#include "app_run.hpp"
 #include "scene.hpp"
 
 namespace fs = std::filesystem;
+using apptest::TempDir;
 
 namespace {
-
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    path = fs::temp_directory_path() / ("dem-scene-test-" + std::to_string(::getpid()) + "-" +
-                                        std::to_string(counter()++));
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
-  static int& counter() { static int c = 0; return c; }
-  std::string write(const std::string& name, const std::string& text) const {
-    std::ofstream(path / name) << text;
-    return (path / name).string();
-  }
-};
 
 // Loads `text` as a scene and returns the error message ("" if it loaded).
 std::string error_of(const std::string& text, std::string* file = nullptr) {
@@ -88,26 +72,8 @@ TEST(Scene, MissingFile) {
 
 // The executable: exit status and nothing written.
 #ifdef DEM_BIAXIAL_EXE
-namespace {
-int run_app(const std::string& args) {
-  const std::string cmd = std::string(DEM_BIAXIAL_EXE) + " " + args + " --no-figures > /dev/null 2>&1";
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
-// Runs the app with `args` and returns stdout+stderr; *rc gets the exit status.
-std::string app_output(const std::string& args, int* rc) {
-  const std::string cmd = std::string(DEM_BIAXIAL_EXE) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string text;
-  if (!p) { *rc = -1; return text; }
-  char buf[512];
-  while (fgets(buf, sizeof buf, p)) text += buf;
-  const int st = pclose(p);
-  *rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return text;
-}
-}  // namespace
+using apptest::app_output;
+using apptest::run_app;
 
 TEST(App, BadSceneWritesNothing) {
   TempDir d;

@@ -1,0 +1,84 @@
+// Units: a run's dimensionless results depend only on the scene's dimensionless groups.
+// The same scene at sigma0, <d> and rho scaled by powers of two must write the same
+// timeseries.csv byte for byte: every dimensional quantity (lengths, masses, kn, F0, dt,
+// rates, cell mass and damping) is then scaled by a power of two, which floating point
+// does exactly (no rounding, barring overflow), so every operation of the run gives the
+// scaled result of the unit-scale run; the file holds dimensionless values only
+// (stresses / sigma0, time / t*, ke / (sigma0 <d>^2), strains, e, z, counts). A factor
+// that is not a power of two (sigma0 = 3) rounds differently and may differ at round-off.
+// And the loading rate follows the inertial number: d eps11 / d(t / t*) = I.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "app_run.hpp"
+
+using apptest::TempDir;
+
+namespace {
+
+// Runs the scene, returns timeseries.csv.
+std::string timeseries(const std::string& text) {
+  TempDir d;
+  const std::string f = d.write("s.toml", text);
+  int rc = -1;
+  const std::string log = apptest::app_output(f + " -o " + (d.path / "out").string() + " --no-figures --threads 1", &rc);
+  EXPECT_EQ(rc, 0) << log;
+  return apptest::read_file(d.path / "out" / "timeseries.csv");
+}
+
+// "" if the texts are equal, else the first line where they differ.
+std::string first_difference(const std::string& a, const std::string& b) {
+  std::istringstream ia(a), ib(b);
+  std::string la, lb;
+  for (int line = 1;; ++line) {
+    const bool ga = bool(std::getline(ia, la)), gb = bool(std::getline(ib, lb));
+    if (!ga && !gb) return "";
+    if (ga != gb || la != lb) return "line " + std::to_string(line) + ": '" + la + "' against '" + lb + "'";
+  }
+}
+
+struct Row { std::string stage; double time, eps11; };
+std::vector<Row> rows(const std::string& csv) {
+  std::istringstream in(csv);
+  std::string line;
+  std::vector<Row> out;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#' || line.rfind("stage,", 0) == 0) continue;
+    std::istringstream ls(line);
+    std::string stage, step, time, eps11;
+    std::getline(ls, stage, ','); std::getline(ls, step, ','); std::getline(ls, time, ',');
+    std::getline(ls, eps11, ',');
+    out.push_back({stage, std::stod(time), std::stod(eps11)});
+  }
+  return out;
+}
+
+TEST(Units, PowersOfTwoGiveTheSameDimensionlessRun) {
+  const std::string base = timeseries(apptest::small_scene("", "1"));
+  ASSERT_GT(rows(base).size(), 10u);
+  struct Case { const char* what; std::string units, sigma0; };
+  const Case cases[] = {{"sigma0 = 4", "", "4"},
+                        {"<d> = 2", "mean_diameter = 2\n", "1"},
+                        {"rho = 4", "density = 4\n", "1"},
+                        {"sigma0 = 1/4, <d> = 1/2, rho = 4", "mean_diameter = 0.5\ndensity = 4\n", "0.25"}};
+  for (const Case& c : cases) EXPECT_EQ(first_difference(timeseries(apptest::small_scene(c.units, c.sigma0)), base), "") << c.what;
+}
+
+// Loading at constant engineering rate epsdot = I / t*: eps11 is linear in t / t* with
+// slope I (the rows' time and strain are printed to 10 and 8 significant digits).
+TEST(Units, AxialRateIsTheInertialNumberOverTheTimeUnit) {
+  for (const char* sigma0 : {"1", "4", "3"}) {
+    const auto r = rows(timeseries(apptest::small_scene("mean_diameter = 0.5\n", sigma0)));
+    std::vector<Row> bx;
+    for (const auto& x : r) if (x.stage == "biaxial") bx.push_back(x);
+    ASSERT_GE(bx.size(), 5u) << sigma0;
+    const Row &a = bx[1], &b = bx.back();
+    EXPECT_NEAR((b.eps11 - a.eps11) / (b.time - a.time), 1e-3, 1e-3 * 1e-6) << "sigma0 = " << sigma0;
+  }
+}
+
+}  // namespace
