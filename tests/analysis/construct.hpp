@@ -1,18 +1,17 @@
 // Constructed assemblies for the analysis tests: disks on a jittered grid in a
 // reference cell, moved by an affine cell deformation plus a prescribed displacement
-// field, with the periodic bookkeeping (s in [0,1), image counts, s0) of the app.
+// field, with the periodic bookkeeping (s in [0,1), image counts, s0) of the app. A
+// state folder of such an assembly is written by the app's own writer
+// (test_app_snapshot.cpp), never by a writer of the tests.
 #pragma once
 
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <functional>
 #include <random>
 #include <string>
 #include <vector>
 
 #include "directions.hpp"
-#include "files.hpp"
 #include "snapshot.hpp"
 
 namespace analysis {
@@ -95,37 +94,6 @@ inline void apply_slips(Snapshot& sn, const std::vector<Slip>& slips, const Mat2
     const Vec2 target = F * (r0_cell + u) + noise * Vec2(G(rng), G(rng));
     return Vec2(target - Fc * r0_cell);
   });
-}
-
-// Writes sn as a state folder in the app's format (app/state.cpp).
-inline void write_state(const std::string& dir, const Snapshot& sn) {
-  std::string p = "gid,r,x,y,vx,vy,theta,omega,dux,duy,sx,sy,imx,imy,s0x,s0y,sdx,sdy,sddx,sddy,s3x,s3y,alpha,alpha3\n";
-  char buf[1024];
-  for (const auto& q : sn.p) {
-    std::snprintf(buf, sizeof buf, "%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%d,%.17g,%.17g,0,0,0,0,0,0,0,0\n",
-                  q.gid, q.r, q.x.x(), q.x.y(), q.v.x(), q.v.y(), q.theta, q.omega, q.du.x(), q.du.y(), q.s.x(), q.s.y(),
-                  q.im.x(), q.im.y(), q.s0.x(), q.s0.y());
-    p += buf;
-  }
-  std::string c = "i,j,xi,yi,lx,ly,fel,fn,ft,cohesive\n";
-  for (const auto& k : sn.c) {
-    std::snprintf(buf, sizeof buf, "%d,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d\n", k.i, k.j, k.xi.x(), k.xi.y(),
-                  k.l.x(), k.l.y(), k.fel, k.fn, k.ft, int(k.cohesive));
-    c += buf;
-  }
-  auto m4 = [](const Mat2& m) {
-    char b[256];
-    std::snprintf(b, sizeof b, "[%.17g, %.17g, %.17g, %.17g]", m(0, 0), m(0, 1), m(1, 0), m(1, 1));
-    return std::string(b);
-  };
-  std::snprintf(buf, sizeof buf, "format = 'dem2d-state'\nversion = 1\nlabel = '%s'\nstage = '%s'\nstep = %ld\ntime = %.17g\nn = %d\n",
-                sn.label.c_str(), sn.stage.c_str(), sn.step, sn.time, sn.n());
-  std::string meta = std::string(buf) + "h = " + m4(sn.h) + "\nh_ref = " + m4(sn.h_ref) +
-                     "\nstress = [1.0, 0.0, 0.0, 1.0]\nkn = 1000.0\nkt = 1000.0\nmu = 0.5\nf0 = 1.0\nbonds_broken = 0\n";
-  std::filesystem::create_directories(dir);
-  write_atomic(dir + "/particles.csv", p);
-  write_atomic(dir + "/contacts.csv", c);
-  write_atomic(dir + "/meta.toml", meta);
 }
 
 }  // namespace test

@@ -6,7 +6,8 @@
 // sheared with both off-diagonal terms different, the particles are stored out of gid
 // order with image counts of both signs, and the pair list holds touching pairs (one
 // across the periodic boundary, cohesive and not, loaded springs of both signs) and a
-// pair that does not touch.
+// pair that does not touch. dem-analyze end to end on a run folder whose states are
+// written by the app's writer.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -17,6 +18,12 @@
 #include <utility>
 #include <vector>
 
+// app/ and analysis/ both have a files.hpp: the analysis one by its path.
+#include "../../analysis/files.hpp"
+#include "analyze.hpp"
+#include "construct.hpp"
+#include "pairs.hpp"
+#include "report.hpp"
 #include "simulation.hpp"
 #include "snapshot.hpp"
 #include "state.hpp"
@@ -212,6 +219,130 @@ TEST(AppSnapshot, StatesListedInStepOrder) {
   app::write_state(dir + "/state", "final", c.sim, c.frame);
   EXPECT_EQ(analysis::list_states(dir), (std::vector<std::string>{"iso", "eps01.00", "final"}));
   EXPECT_EQ(analysis::read_snapshot(dir + "/state/iso").step, 7);
+  std::filesystem::remove_all(dir);
+}
+
+// A constructed analysis::Snapshot (construct.hpp) as the app's solver state, written
+// by the app's own writer: particles stored in reverse gid order (the app writes in
+// storage order), the contacts become the neighbour list (the writer keeps the pairs
+// that touch, with f_el from their overlap), the strain frame from h_ref and s0.
+void write_app_state(const std::string& state_dir, const analysis::Snapshot& sn) {
+  dem::Simulation sim;
+  const int n = sn.n();
+  sim.p = dem::Particles(n);
+  sim.cell.h = {real(sn.h(0, 0)), real(sn.h(0, 1)), real(sn.h(1, 0)), real(sn.h(1, 1))};
+  sim.contact.kn = real(sn.kn > 0 ? sn.kn : 1000);
+  sim.contact.kt = real(sn.kt > 0 ? sn.kt : 1000);
+  sim.contact.mu = real(sn.mu);
+  sim.contact.f0 = real(sn.f0);
+  sim.steps = sn.step;
+  sim.time = real(sn.time);
+  sim.bonds_broken = sn.bonds_broken;
+  const analysis::Mat2 hi = sn.h.inverse();
+  auto local = [n](int g) { return n - 1 - g; };
+  fill(sim.p.s, [&](auto& v, int i) { v(i, 0) = sn.p[size_t(n - 1 - i)].s.x(); v(i, 1) = sn.p[size_t(n - 1 - i)].s.y(); });
+  fill(sim.p.v, [&](auto& v, int i) {
+    const analysis::Vec2 sd = hi * sn.p[size_t(n - 1 - i)].v;
+    v(i, 0) = sd.x(); v(i, 1) = sd.y();
+  });
+  fill(sim.p.image, [&](auto& v, int i) { v(i, 0) = sn.p[size_t(n - 1 - i)].im.x(); v(i, 1) = sn.p[size_t(n - 1 - i)].im.y(); });
+  fill(sim.p.theta, [&](auto& v, int i) { v(i) = sn.p[size_t(n - 1 - i)].theta; });
+  fill(sim.p.omega, [&](auto& v, int i) { v(i) = sn.p[size_t(n - 1 - i)].omega; });
+  fill(sim.p.radius, [&](auto& v, int i) { v(i) = sn.p[size_t(n - 1 - i)].r; });
+  fill(sim.p.gid, [&](auto& v, int i) { v(i) = sn.p[size_t(n - 1 - i)].gid; });
+  auto& nl = sim.nl;
+  const size_t np = sn.c.size();
+  nl.n_pairs = int(np);
+  nl.pair_i = dem::View1<int>("pi", np);
+  nl.pair_j = dem::View1<int>("pj", np);
+  nl.ft = dem::View1<real>("ft", np);
+  nl.cohesive = dem::View1<int>("coh", np);
+  fill(nl.pair_i, [&](auto& v, int k) { v(k) = local(sn.c[size_t(k)].i); });
+  fill(nl.pair_j, [&](auto& v, int k) { v(k) = local(sn.c[size_t(k)].j); });
+  fill(nl.ft, [&](auto& v, int k) { v(k) = real(sn.c[size_t(k)].ft); });
+  fill(nl.cohesive, [&](auto& v, int k) { v(k) = sn.c[size_t(k)].cohesive ? 1 : 0; });
+  app::RunFrame frame;
+  frame.stage = sn.stage;
+  frame.h_ref = {real(sn.h_ref(0, 0)), real(sn.h_ref(0, 1)), real(sn.h_ref(1, 0)), real(sn.h_ref(1, 1))};
+  for (const auto& q : sn.p) { frame.s0.push_back(q.s0.x()); frame.s0.push_back(q.s0.y()); }  // sn.p[gid]
+  app::write_state(state_dir, sn.label, sim, frame);
+}
+
+using namespace analysis;
+
+std::vector<std::string> keys_of(const Json& o) {
+  std::vector<std::string> k;
+  for (const auto& kv : o.items()) k.push_back(kv.key());
+  return k;
+}
+
+// A run folder with an iso state and a final state sheared in one band along (1, -1),
+// both written by the app's writer. The bonds are the pairs that overlap by at least
+// 0.1 <d> in the iso state (so that the affine strain and the noise leave them
+// touching outside the band); those in the band break (are no longer listed).
+TEST(AnalyzeAppStates, RunFolderEndToEnd) {
+  Mat2 h;
+  h << 40, 0, 0, 50;
+  Snapshot iso = test::grid_assembly(h, 40, 50, 0.2, 31);
+  iso.label = "iso";
+  std::vector<double> r;
+  for (const auto& p : iso.p) r.push_back(p.r);
+  const Config ref = reference_config(iso);
+  for (const auto& pr : find_pairs(ref, r, -0.1)) {
+    Contact c;
+    c.i = pr.i; c.j = pr.j; c.cohesive = true; c.xi = iso.p[size_t(pr.i)].x; c.l = ref.branch(pr.i, pr.j, pr.k);
+    iso.c.push_back(c);
+  }
+  Snapshot fin = iso;
+  fin.label = "final";
+  fin.step = 1000;
+  const Direction d = make_direction(h, 1, -1);
+  Mat2 F;
+  F << 0.97, 0, 0, 1.02;
+  test::apply_slips(fin, {{d, {9}, 5, 0.35}}, F, 0.02, 5);
+  // Bonds inside the band break (they are no longer listed).
+  fin.c.clear();
+  const Config cur = current_config(fin);
+  for (const auto& c : iso.c) {
+    const Vec2 mid = 0.5 * (ref.su[size_t(c.i)] + ref.su[size_t(c.j)] + pair_shift(ref, c.i, c.j).cast<double>());
+    const double w = d.phi(mid) * d.period;
+    if (w > 9 && w < 14) continue;
+    Contact k = c;
+    k.xi = fin.p[size_t(c.i)].x;
+    k.l = cur.branch(c.i, c.j, pair_shift(ref, c.i, c.j));
+    fin.c.push_back(k);
+  }
+  const std::string dir = temp_dir("run");
+  write_app_state(dir + "/state", iso);
+  write_app_state(dir + "/state", fin);
+  // Every bond touches in iso, so the app wrote all of them; outside the band the strain
+  // and the noise open almost none.
+  ASSERT_EQ(read_snapshot(dir + "/state/iso").c.size(), iso.c.size());
+  const size_t written = read_snapshot(dir + "/state/final").c.size();
+  EXPECT_LE(written, fin.c.size());
+  EXPECT_GE(double(written), 0.99 * double(fin.c.size()));
+  write_atomic(dir + "/summary.json", "{\"particles\" : 2000, \"peak\" : {\"eps11\" : 0.008}}\n");
+  AnalyzeOptions opt;
+  opt.quiet = true;
+  ASSERT_EQ(analyze_run(dir, opt), 0);
+  const Json s = Json::parse(read_text(dir + "/summary.json"));
+  EXPECT_EQ(keys_of(s), (std::vector<std::string>{"particles", "peak", "bands", "fabric", "sizes", "analysis"}));
+  EXPECT_EQ(s.at("particles").get<int>(), 2000);
+  EXPECT_EQ(s.at("peak").at("eps11").get<double>(), 0.008);
+  const Json& b = s.at("bands");
+  ASSERT_TRUE(b.is_object());
+  EXPECT_EQ(b.at("count").get<int>(), 1);
+  const double expect = make_direction(fin.h, 1, -1).angle_deg;
+  EXPECT_NEAR(b.at("admissible_angle_deg").get<double>(), expect, 1e-9);
+  EXPECT_NEAR(b.at("angle_deg").get<double>(), expect, 3);
+  EXPECT_NEAR(b.at("width_d").get<double>(), 5 * make_direction(fin.h, 1, -1).period / d.period, 1.0);
+  EXPECT_GT(b.at("broken_fraction_inside").get<double>(), 0.9);
+  EXPECT_NEAR(s.at("fabric").at("contacts").get<double>(), double(iso.c.size()), 0);
+  EXPECT_EQ(s.at("analysis").at("tool").get<std::string>(), "dem-analyze");
+  for (const char* f : {"analysis/final/particles.csv", "analysis/final/band_profile.csv", "analysis/states.csv",
+                        "analysis/orientation_iso.csv", "vtk/final_particles.vtp", "vtk/final_contacts.vtp",
+                        "vtk/series.pvd"})
+    EXPECT_TRUE(std::filesystem::exists(dir + "/" + f)) << f;
   std::filesystem::remove_all(dir);
 }
 

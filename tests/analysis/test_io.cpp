@@ -1,5 +1,6 @@
-// I/O: JSON merge keeps other keys, state folders read back, VTK segments across the
-// boundary, and dem-analyze end to end on a constructed run folder with a known band.
+// I/O: JSON merge keeps other keys, VTK segments across the boundary. State folders
+// (written by the app's writer, read by the analysis) and dem-analyze end to end on a
+// constructed run folder: test_app_snapshot.cpp.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -116,35 +117,6 @@ TEST(Json, ParseMergeDumpKeepsOtherValues) {
   std::filesystem::remove_all(dir);
 }
 
-TEST(Io, StateFolderRoundTrip) {
-  Mat2 h;
-  h << 12, 1, 0, 10;
-  Snapshot sn = test::grid_assembly(h, 12, 10, 0.2, 8);
-  sn.label = "eps01.00";
-  sn.step = 42;
-  std::reverse(sn.p.begin(), sn.p.end());  // the app writes in storage order, not by gid
-  Contact c;
-  c.i = 3; c.j = 17; c.l = Vec2(0.9, -0.1); c.fel = 2.5; c.cohesive = true;
-  sn.c.push_back(c);
-  const std::string d = temp_dir("roundtrip");
-  test::write_state(d + "/state/eps01.00", sn);
-  sn.step = 7;
-  test::write_state(d + "/state/iso", sn);
-  const Snapshot r = read_snapshot(d + "/state/eps01.00");
-  ASSERT_EQ(r.n(), 120);
-  for (int g = 0; g < r.n(); ++g) EXPECT_EQ(r.p[size_t(g)].gid, g);
-  const Particle& q = sn.p.back();  // gid 0
-  EXPECT_EQ((r.p[0].s - q.s).norm(), 0);
-  EXPECT_EQ(r.p[0].im, q.im);
-  EXPECT_EQ(r.h, h);
-  EXPECT_EQ(r.step, 42);
-  ASSERT_EQ(r.c.size(), 1u);
-  EXPECT_EQ(r.c[0].j, 17);
-  EXPECT_TRUE(r.c[0].cohesive);
-  EXPECT_EQ(list_states(d), (std::vector<std::string>{"iso", "eps01.00"}));
-  std::filesystem::remove_all(d);
-}
-
 std::string base64_decode(const std::string& s) {
   std::string out;
   unsigned v = 0;
@@ -203,67 +175,6 @@ TEST(Vtk, ContactAcrossTheBoundaryIsDrawnOnBothSides) {
   const std::string p = pvd({{0.01, 1, "a.vtp", "contacts"}});
   EXPECT_NE(p.find("part=\"1\""), std::string::npos);
   EXPECT_NE(CsvTable().add("x", {std::nan(""), 2}).str().find("nan\n2\n"), std::string::npos);
-}
-
-// A run folder with an iso state and a final state sheared in one band along (1, -1).
-TEST(Analyze, RunFolderEndToEnd) {
-  Mat2 h;
-  h << 40, 0, 0, 50;
-  Snapshot iso = test::grid_assembly(h, 40, 50, 0.2, 31);
-  iso.label = "iso";
-  std::vector<double> r;
-  for (const auto& p : iso.p) r.push_back(p.r);
-  const Config ref = reference_config(iso);
-  for (const auto& pr : find_pairs(ref, r, 0.1)) {
-    Contact c;
-    c.i = pr.i; c.j = pr.j; c.cohesive = true; c.xi = iso.p[size_t(pr.i)].x; c.l = ref.branch(pr.i, pr.j, pr.k);
-    iso.c.push_back(c);
-  }
-  Snapshot fin = iso;
-  fin.label = "final";
-  fin.step = 1000;
-  const Direction d = make_direction(h, 1, -1);
-  Mat2 F;
-  F << 0.97, 0, 0, 1.02;
-  test::apply_slips(fin, {{d, {9}, 5, 0.35}}, F, 0.02, 5);
-  // Bonds inside the band break (they are no longer listed).
-  fin.c.clear();
-  const Config cur = current_config(fin);
-  for (const auto& c : iso.c) {
-    const Vec2 mid = 0.5 * (ref.su[size_t(c.i)] + ref.su[size_t(c.j)] + pair_shift(ref, c.i, c.j).cast<double>());
-    const double w = d.phi(mid) * d.period;
-    if (w > 9 && w < 14) continue;
-    Contact k = c;
-    k.xi = fin.p[size_t(c.i)].x;
-    k.l = cur.branch(c.i, c.j, pair_shift(ref, c.i, c.j));
-    fin.c.push_back(k);
-  }
-  const std::string dir = temp_dir("run");
-  test::write_state(dir + "/state/iso", iso);
-  test::write_state(dir + "/state/final", fin);
-  write_atomic(dir + "/summary.json", "{\"particles\" : 2000, \"peak\" : {\"eps11\" : 0.008}}\n");
-  AnalyzeOptions opt;
-  opt.quiet = true;
-  ASSERT_EQ(analyze_run(dir, opt), 0);
-  const Json s = Json::parse(read_text(dir + "/summary.json"));
-  EXPECT_EQ(keys_of(s), (std::vector<std::string>{"particles", "peak", "bands", "fabric", "sizes", "analysis"}));
-  EXPECT_EQ(s.at("particles").get<int>(), 2000);
-  EXPECT_EQ(s.at("peak").at("eps11").get<double>(), 0.008);
-  const Json& b = s.at("bands");
-  ASSERT_TRUE(b.is_object());
-  EXPECT_EQ(b.at("count").get<int>(), 1);
-  const double expect = make_direction(fin.h, 1, -1).angle_deg;
-  EXPECT_NEAR(b.at("admissible_angle_deg").get<double>(), expect, 1e-9);
-  EXPECT_NEAR(b.at("angle_deg").get<double>(), expect, 3);
-  EXPECT_NEAR(b.at("width_d").get<double>(), 5 * make_direction(fin.h, 1, -1).period / d.period, 1.0);
-  EXPECT_GT(b.at("broken_fraction_inside").get<double>(), 0.9);
-  EXPECT_NEAR(s.at("fabric").at("contacts").get<double>(), double(iso.c.size()), 0);
-  EXPECT_EQ(s.at("analysis").at("tool").get<std::string>(), "dem-analyze");
-  for (const char* f : {"analysis/final/particles.csv", "analysis/final/band_profile.csv", "analysis/states.csv",
-                        "analysis/orientation_iso.csv", "vtk/final_particles.vtp", "vtk/final_contacts.vtp",
-                        "vtk/series.pvd"})
-    EXPECT_TRUE(std::filesystem::exists(dir + "/" + f)) << f;
-  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
