@@ -7,9 +7,15 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <ostream>
 
 #include "../same_state.hpp"
 #include "checkpoint.hpp"
+
+namespace dem {
+// Test names and messages name the integrator.
+inline void PrintTo(Integrator s, std::ostream* os) { *os << (s == Integrator::Verlet ? "Verlet" : "Gear"); }
+}  // namespace dem
 
 namespace {
 
