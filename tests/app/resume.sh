@@ -3,8 +3,8 @@
 # stopped with SIGTERM during compression, resumed with --resume (the latter on another
 # thread count), write a timeseries.csv and snapshots identical (byte for byte) to the
 # uninterrupted run's, as does the same run on one thread instead of two. The same holds
-# with the velocity Verlet integrator (a shorter run of the same scene killed during
-# loading). A corrupted or truncated checkpoint is refused (exit 2) and leaves the
+# with the velocity Verlet integrator (a shorter loading from the Gear run's isotropic
+# state, killed during loading). A corrupted or truncated checkpoint is refused (exit 2) and leaves the
 # folder as it was.
 #   resume.sh DEM_BIAXIAL WORKDIR
 set -euo pipefail
@@ -76,19 +76,21 @@ echo "stopped: $(tail -n 1 stopped.log)"
 "$exe" --resume stopped --threads 1 --no-figures 2> stopped-resume.log || fail "resume after SIGTERM: $(tail -n 3 stopped-resume.log)"
 same_results stopped
 
-# 2b. The velocity Verlet integrator, killed with SIGKILL during loading (shorter: to
-# half the strain, checkpoints every 50 steps). Its run differs from Gear's (so the
-# integrator key took effect), and the resumed run repeats it byte for byte.
+# 2b. The velocity Verlet integrator, killed with SIGKILL during loading. To keep it
+# short it starts from the Gear run's isotropic state ([start] from_state: no shaking
+# or compression) and loads to half the strain, with checkpoints every 50 steps. Its
+# run differs from Gear's (so the integrator key took effect), and the resumed run
+# repeats it byte for byte.
 sed -e 's/^final_strain = .*/final_strain = 0.005/' -e 's/^snapshots = .*/snapshots = [0.004]/' \
     -e 's/^checkpoint_steps = .*/checkpoint_steps = 50/' scene.toml > verlet.toml
-printf '[numerics]\nintegrator = "verlet"\n' >> verlet.toml
+printf '[numerics]\nintegrator = "verlet"\n[start]\nfrom_state = "full/state/iso"\n' >> verlet.toml
 "$exe" verlet.toml -o verlet-full --threads 2 --no-figures 2> verlet-full.log
 grep -Eq '"integrator" *: *"verlet"' verlet-full/summary.json || fail "verlet: summary.json does not name the integrator"
 vtotal=$(rows verlet-full biaxial)
 [ "$vtotal" -ge 40 ] || fail "verlet: only $vtotal loading rows"
-head -n "$((vtotal / 2))" full/timeseries.csv > gear-head.csv
-head -n "$((vtotal / 2))" verlet-full/timeseries.csv > verlet-head.csv
-cmp -s gear-head.csv verlet-head.csv && fail "verlet: the same rows as the Gear run (integrator ignored?)"
+grep "^biaxial," full/timeseries.csv | head -n "$((vtotal / 2))" > gear-head.csv
+grep "^biaxial," verlet-full/timeseries.csv | head -n "$((vtotal / 2))" > verlet-head.csv
+cmp -s gear-head.csv verlet-head.csv && fail "verlet: the same loading rows as the Gear run (integrator ignored?)"
 start_and_wait verlet-killed biaxial $((vtotal / 2)) verlet.toml
 kill -KILL "$pid"; wait "$pid" 2>/dev/null || true
 echo "verlet-killed: SIGKILL with $(rows verlet-killed biaxial) of $vtotal loading rows written"
