@@ -88,8 +88,8 @@ printf '[numerics]\nintegrator = "verlet"\n[start]\nfrom_state = "full/state/iso
 grep -Eq '"integrator" *: *"verlet"' verlet-full/summary.json || fail "verlet: summary.json does not name the integrator"
 vtotal=$(rows verlet-full biaxial)
 [ "$vtotal" -ge 40 ] || fail "verlet: only $vtotal loading rows"
-grep "^biaxial," full/timeseries.csv | head -n "$((vtotal / 2))" > gear-head.csv
-grep "^biaxial," verlet-full/timeseries.csv | head -n "$((vtotal / 2))" > verlet-head.csv
+grep -m "$((vtotal / 2))" "^biaxial," full/timeseries.csv > gear-head.csv
+grep -m "$((vtotal / 2))" "^biaxial," verlet-full/timeseries.csv > verlet-head.csv
 cmp -s gear-head.csv verlet-head.csv && fail "verlet: the same loading rows as the Gear run (integrator ignored?)"
 start_and_wait verlet-killed biaxial $((vtotal / 2)) verlet.toml
 kill -KILL "$pid"; wait "$pid" 2>/dev/null || true
