@@ -22,7 +22,7 @@
 //    halving. The test requires [3.8, 4.2] at every halving. A corrector constant
 //    c0 = 19/120 (the 5-value scheme's) leaves the phase error at O(dt^4) but makes
 //    |lambda| - 1 O(dt^4.x) per step, an amplitude error of order about 3.5, outside the
-//    window; c1 = 4/5 or a wrong predictor coefficient drops it to 2 or less.
+//    window (checked on a scratch copy of the kernels, as was c1 = 4/5).
 // Also: a stress-controlled cell under an external load with no particle stress has a
 // constant acceleration, which both schemes integrate exactly.
 #include <gtest/gtest.h>
