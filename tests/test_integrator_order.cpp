@@ -21,8 +21,9 @@
 //    below 1 (measured: 4.08, 4.05, 4.02, i.e. constant 0.7), and closer at each
 //    halving. The test requires [3.8, 4.2] at every halving. A corrector constant
 //    c0 = 19/120 (the 5-value scheme's) leaves the phase error at O(dt^4) but makes
-//    |lambda| - 1 O(dt^4.x) per step, an amplitude error of order about 3.5, outside the
-//    window (checked on a scratch copy of the kernels, as was c1 = 4/5).
+//    |lambda| - 1 larger than O(dt^5) per step: observed orders 3.76, 3.56, 3.37, falling
+//    towards 3, outside the window (checked on a scratch copy of the kernels, as was
+//    c1 = 4/5).
 // Also: a stress-controlled cell under an external load with no particle stress has a
 // constant acceleration, which both schemes integrate exactly.
 #include <gtest/gtest.h>
