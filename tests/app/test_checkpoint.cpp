@@ -9,8 +9,13 @@
 #include <limits>
 #include <ostream>
 
+#include <filesystem>
+#include <map>
+#include <unistd.h>
+
 #include "../same_state.hpp"
 #include "checkpoint.hpp"
+#include "state.hpp"
 
 namespace dem {
 // Test names and messages name the integrator.
@@ -315,6 +320,64 @@ TEST(Checkpoint, BadDensityRefusedByName) {
       EXPECT_NE(std::string(e.what()).find("record 'p.density' out of range"), std::string::npos) << e.what();
     }
   }
+}
+
+// A snapshot (state/<label>/, the [start] from_state input) read back by app::read_state
+// gives every field it carries exactly (17 significant digits round-trip a double), and
+// the tangential spring and bond of every contact (pairs with delta >= 0 at the written
+// positions) by global ids.
+TEST(State, WriteThenReadGivesEveryFieldBack) {
+  const Simulation a = nondefault_state(Integrator::Gear);
+  const app::RunFrame fa = nondefault_frame(a);
+  const std::string dir = (std::filesystem::temp_directory_path() / ("dem-state-test-" + std::to_string(::getpid()))).string();
+  std::filesystem::create_directories(dir);
+  app::write_state(dir, "x", a, fa);
+  Simulation b;
+  app::RunFrame fb;
+  app::read_state(dir + "/x", b, fb);
+  std::filesystem::remove_all(dir);
+
+  using test::host;
+  const auto& p = a.p; const auto& q = b.p;
+  ASSERT_EQ(p.n, q.n);
+  EXPECT_EQ(host(p.gid), host(q.gid));
+  EXPECT_EQ(host(p.s), host(q.s)); EXPECT_EQ(host(p.v), host(q.v));
+  EXPECT_EQ(host(p.a), host(q.a)); EXPECT_EQ(host(p.b), host(q.b));
+  EXPECT_EQ(ints(p.image), ints(q.image));
+  EXPECT_EQ(host(p.theta), host(q.theta)); EXPECT_EQ(host(p.omega), host(q.omega));
+  EXPECT_EQ(host(p.alpha), host(q.alpha)); EXPECT_EQ(host(p.alpha3), host(q.alpha3));
+  EXPECT_EQ(host(p.radius), host(q.radius)); EXPECT_EQ(p.material.rho, q.material.rho);
+  expect_same_mat(a.cell.h, b.cell.h, "h"); expect_same_mat(a.cell.hd, b.cell.hd, "hd");
+  expect_same_mat(a.cell.hdd, b.cell.hdd, "hdd"); expect_same_mat(a.cell.hddd, b.cell.hddd, "hddd");
+  EXPECT_EQ(a.steps, b.steps); EXPECT_EQ(a.time, b.time); EXPECT_EQ(a.bonds_broken, b.bonds_broken);
+  EXPECT_EQ(fa.stage, fb.stage);
+  expect_same_mat(fa.h_ref, fb.h_ref, "frame.h_ref");
+  EXPECT_EQ(fa.s0, fb.s0);
+
+  // History by global ids: a's contacts against b's rebuilt list.
+  const auto gid = host(p.gid), r = host(p.radius);
+  const auto s = host(p.s);
+  const auto pi = host(a.nl.pair_i), pj = host(a.nl.pair_j), ft = host(a.nl.ft), coh = host(a.nl.cohesive);
+  std::map<std::pair<int, int>, std::pair<real, int>> want;
+  for (int k = 0; k < a.nl.n_pairs; ++k) {
+    const int i = pi[size_t(k)], j = pj[size_t(k)];
+    const Vec2 l = a.cell.h * min_image(Vec2{s[size_t(2 * j)] - s[size_t(2 * i)], s[size_t(2 * j + 1)] - s[size_t(2 * i + 1)]});
+    if (r[size_t(i)] + r[size_t(j)] - norm(l) < 0) continue;
+    want[std::minmax(gid[size_t(i)], gid[size_t(j)])] = {ft[size_t(k)], int(coh[size_t(k)])};
+  }
+  const auto qi = host(b.nl.pair_i), qj = host(b.nl.pair_j), gt = host(b.nl.ft), gc = host(b.nl.cohesive);
+  int found = 0, bonded = 0;
+  for (int k = 0; k < b.nl.n_pairs; ++k) {
+    const auto key = std::minmax(gid[size_t(qi[size_t(k)])], gid[size_t(qj[size_t(k)])]);
+    const auto it = want.find(key);
+    const std::pair<real, int> expect = it == want.end() ? std::pair<real, int>{0, 0} : it->second;
+    found += it != want.end();
+    bonded += expect.second;
+    EXPECT_EQ(gt[size_t(k)], expect.first) << key.first << "-" << key.second;
+    EXPECT_EQ(int(gc[size_t(k)]), expect.second) << key.first << "-" << key.second;
+  }
+  EXPECT_EQ(found, int(want.size()));
+  EXPECT_GT(bonded, 0);
 }
 
 }  // namespace
