@@ -28,7 +28,7 @@ add_library(dem_analysis STATIC
 )
 target_include_directories(dem_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(dem_analysis PUBLIC cxx_std_17)
-target_link_libraries(dem_analysis PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE tomlplusplus::tomlplusplus fmt::fmt)
+target_link_libraries(dem_analysis PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE dem_state_files tomlplusplus::tomlplusplus fmt::fmt)
 
 add_executable(dem_analyze main.cpp)
 set_target_properties(dem_analyze PROPERTIES OUTPUT_NAME dem-analyze)

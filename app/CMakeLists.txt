@@ -3,19 +3,26 @@
 add_library(dem_checkpoint STATIC checkpoint_format.cpp checkpoint.cpp files.cpp)
 target_include_directories(dem_checkpoint PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dem_checkpoint PUBLIC dem_kernels)
+# The state snapshot format, its reader and its meta.toml (no Kokkos): the app and the
+# analysis both read states through it, so it is built with or without the app.
+find_package(tomlplusplus REQUIRED)
+add_library(dem_state_files STATIC format/state_files.cpp)
+dem_host_only(format/state_files.cpp)
+target_include_directories(dem_state_files PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/format)
+target_link_libraries(dem_state_files PRIVATE tomlplusplus::tomlplusplus)
+target_compile_features(dem_state_files PUBLIC cxx_std_17)
 if(NOT DEM_BUILD_APP)
   return()
 endif()
 
-find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
-add_library(dem_app STATIC scene.cpp summary.cpp state_meta.cpp state.cpp signals.cpp measures.cpp run.cpp)
+add_library(dem_app STATIC scene.cpp summary.cpp state.cpp signals.cpp measures.cpp run.cpp)
 # toml++ is used only in these files, which include no Kokkos: under nvcc_wrapper (CUDA
 # builds) they are compiled by the host compiler alone, since nvcc cannot parse toml++.
-dem_host_only(scene.cpp summary.cpp state_meta.cpp)
+dem_host_only(scene.cpp summary.cpp)
 target_include_directories(dem_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(dem_app PUBLIC dem_checkpoint tomlplusplus::tomlplusplus fmt::fmt)
+target_link_libraries(dem_app PUBLIC dem_checkpoint dem_state_files tomlplusplus::tomlplusplus fmt::fmt)
 add_executable(dem_biaxial main.cpp)
 set_target_properties(dem_biaxial PROPERTIES OUTPUT_NAME dem-biaxial)
 target_compile_definitions(dem_biaxial PRIVATE DEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

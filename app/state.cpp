@@ -11,7 +11,7 @@
 #include <fmt/format.h>
 
 #include "files.hpp"
-#include "state_meta.hpp"
+#include "state_files.hpp"
 
 namespace app {
 
@@ -22,34 +22,6 @@ namespace {
 
 Mat4 mat4(const Mat2& m) { return {double(m.xx), double(m.xy), double(m.yx), double(m.yy)}; }
 Mat2 mat2(const Mat4& m) { return {real(m[0]), real(m[1]), real(m[2]), real(m[3])}; }
-
-std::vector<std::vector<double>> read_csv(const std::string& path, const std::string& header) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open");
-  std::string line;
-  std::getline(in, line);
-  if (line != header) throw std::runtime_error(path + ": unexpected header (not a dem2d state file?)");
-  std::vector<std::vector<double>> rows;
-  const size_t ncol = size_t(std::count(header.begin(), header.end(), ',')) + 1;
-  while (std::getline(in, line)) {
-    std::vector<double> row;
-    const char* p = line.c_str();
-    char* end;
-    while (*p) {
-      row.push_back(std::strtod(p, &end));
-      if (end == p) break;
-      p = (*end == ',') ? end + 1 : end;
-    }
-    if (row.size() != ncol)
-      throw std::runtime_error(path + ":" + std::to_string(rows.size() + 2) + ": expected " + std::to_string(ncol) + " columns");
-    rows.push_back(std::move(row));
-  }
-  return rows;
-}
-
-const char* kParticleHeader =
-    "gid,r,x,y,vx,vy,theta,omega,dux,duy,sx,sy,imx,imy,s0x,s0y,sdx,sdy,sddx,sddy,s3x,s3y,alpha,alpha3";
-const char* kContactHeader = "i,j,xi,yi,lx,ly,fel,fn,ft,cohesive";
 
 }  // namespace
 
@@ -127,12 +99,10 @@ void write_state(const std::string& dir, const std::string& label, const dem::Si
 }
 
 void read_state(const std::string& dir, dem::Simulation& sim, RunFrame& frame) {
-  const StateMeta meta = read_meta(dir + "/meta.toml");
+  const StateFiles st = read_state_files(dir);
+  const StateMeta& meta = st.meta;
   const int n = meta.n;
-  auto rows = read_csv(dir + "/particles.csv", kParticleHeader);
-  if (int(rows.size()) != n) throw std::runtime_error(dir + "/particles.csv: expected " + std::to_string(n) + " particles");
-  auto cons = read_csv(dir + "/contacts.csv", kContactHeader);
-
+  const Table& pt = st.particles;
   sim.p = dem::Particles(n);
   auto& p = sim.p;
   p.material.rho = real(meta.density);
@@ -142,16 +112,20 @@ void read_state(const std::string& dir, dem::Simulation& sim, RunFrame& frame) {
   auto th = Kokkos::create_mirror_view(p.theta); auto om = Kokkos::create_mirror_view(p.omega);
   auto al = Kokkos::create_mirror_view(p.alpha); auto al3 = Kokkos::create_mirror_view(p.alpha3);
   auto r = Kokkos::create_mirror_view(p.radius); auto gid = Kokkos::create_mirror_view(p.gid);
+  const size_t cg = pt.col("gid"), cr = pt.col("r"), cth = pt.col("theta"), com = pt.col("omega"),
+               csx = pt.col("sx"), csy = pt.col("sy"), cix = pt.col("imx"), ciy = pt.col("imy"),
+               c0x = pt.col("s0x"), c0y = pt.col("s0y"), cvx = pt.col("sdx"), cvy = pt.col("sdy"),
+               cax = pt.col("sddx"), cay = pt.col("sddy"), cbx = pt.col("s3x"), cby = pt.col("s3y"),
+               cal = pt.col("alpha"), cal3 = pt.col("alpha3");
   frame.s0.assign(size_t(2 * n), 0);
   for (int i = 0; i < n; ++i) {
-    const auto& w = rows[size_t(i)];
-    const int g = int(w[0]);
-    if (g < 0 || g >= n) throw std::runtime_error(dir + "/particles.csv: gid out of range");
-    gid(i) = g; r(i) = real(w[1]); th(i) = real(w[6]); om(i) = real(w[7]);
-    s(i, 0) = real(w[10]); s(i, 1) = real(w[11]); img(i, 0) = int(w[12]); img(i, 1) = int(w[13]);
-    frame.s0[2 * g] = w[14]; frame.s0[2 * g + 1] = w[15];
-    v(i, 0) = real(w[16]); v(i, 1) = real(w[17]); a(i, 0) = real(w[18]); a(i, 1) = real(w[19]);
-    b(i, 0) = real(w[20]); b(i, 1) = real(w[21]); al(i) = real(w[22]); al3(i) = real(w[23]);
+    const auto& w = pt.rows[size_t(i)];
+    const int g = int(w[cg]);
+    gid(i) = g; r(i) = real(w[cr]); th(i) = real(w[cth]); om(i) = real(w[com]);
+    s(i, 0) = real(w[csx]); s(i, 1) = real(w[csy]); img(i, 0) = int(w[cix]); img(i, 1) = int(w[ciy]);
+    frame.s0[2 * g] = w[c0x]; frame.s0[2 * g + 1] = w[c0y];
+    v(i, 0) = real(w[cvx]); v(i, 1) = real(w[cvy]); a(i, 0) = real(w[cax]); a(i, 1) = real(w[cay]);
+    b(i, 0) = real(w[cbx]); b(i, 1) = real(w[cby]); al(i) = real(w[cal]); al3(i) = real(w[cal3]);
   }
   Kokkos::deep_copy(p.s, s); Kokkos::deep_copy(p.v, v); Kokkos::deep_copy(p.a, a); Kokkos::deep_copy(p.b, b);
   Kokkos::deep_copy(p.image, img); Kokkos::deep_copy(p.theta, th); Kokkos::deep_copy(p.omega, om);
@@ -165,11 +139,13 @@ void read_state(const std::string& dir, dem::Simulation& sim, RunFrame& frame) {
   sim.bonds_broken = meta.bonds_broken;
 
   // Pair history by global ids, restored into the freshly built list.
+  const Table& ct = st.contacts;
+  const size_t ki = ct.col("i"), kj = ct.col("j"), kft = ct.col("ft"), kco = ct.col("cohesive");
   std::unordered_map<long, std::pair<double, int>> hist;
-  for (const auto& c : cons) {
-    long gi = long(c[0]), gj = long(c[1]);
+  for (const auto& c : ct.rows) {
+    long gi = long(c[ki]), gj = long(c[kj]);
     if (gi > gj) std::swap(gi, gj);
-    hist[gi * n + gj] = {c[8], int(c[9])};
+    hist[gi * n + gj] = {c[kft], int(c[kco])};
   }
   sim.nl.n_pairs = 0;
   dem::build_neighbors(sim.nl, p, sim.cell, false);

@@ -1,0 +1,53 @@
+// The state snapshot format (state/<label>/: meta.toml, particles.csv, contacts.csv), its
+// one reader, and the pieces its one writer (app/state.cpp write_state) uses. The app
+// ([start] from_state) and the analysis (dem-analyze) both read through read_state_files.
+// No Kokkos and no toml++ in this header: the analysis and CUDA builds' host compiler use it.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace app {
+
+using Mat4 = std::array<double, 4>;  // a 2x2 matrix, row-major
+
+struct StateMeta {
+  std::string label, stage;
+  int64_t step = 0;
+  double time = 0;
+  int n = 0, contacts = 0;
+  int64_t bonds_broken = 0;
+  Mat4 h{}, hd{}, hdd{}, hddd{}, h_ref{}, stress{};
+  double kn = 0, kt = 0, mu = 0, f0 = 0;
+  double density = 1;  // rho of the disks (states written before it was kept: 1)
+};
+
+// The CSV headers, in the order the writer writes the columns.
+inline const char* const kParticleHeader =
+    "gid,r,x,y,vx,vy,theta,omega,dux,duy,sx,sy,imx,imy,s0x,s0y,sdx,sdy,sddx,sddy,s3x,s3y,alpha,alpha3";
+inline const char* const kContactHeader = "i,j,xi,yi,lx,ly,fel,fn,ft,cohesive";
+
+// A CSV file's numbers by row, and its columns by name.
+struct Table {
+  std::string file;
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> rows;
+  size_t col(const std::string& name) const;  // throws naming the file if absent
+};
+
+struct StateFiles {
+  StateMeta meta;
+  Table particles;  // meta.n rows, global ids 0..n-1 each once
+  Table contacts;   // pairs of distinct valid global ids
+};
+
+std::string format_meta(const StateMeta& m);
+// Reads and checks meta.toml (format dem2d-state, version 1); throws std::runtime_error
+// naming the file.
+StateMeta read_meta(const std::string& file);
+// Reads and checks a whole state folder (headers exactly the format's, every row complete,
+// ids valid); throws std::runtime_error naming the file (and row).
+StateFiles read_state_files(const std::string& dir);
+
+}  // namespace app
