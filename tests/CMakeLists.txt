@@ -12,6 +12,7 @@ set(DEM_TEST_SOURCES
   test_stress.cpp
   test_integrator_order.cpp
   test_block_reduce.cpp
+  test_rotation.cpp
   test_cell_control.cpp
   test_diagnostics.cpp
 )
