@@ -1,11 +1,8 @@
 #include "snapshot.hpp"
 
 #include <algorithm>
-#include <cstdlib>
+#include <cmath>
 #include <filesystem>
-#include <map>
-#include <sstream>
-#include <stdexcept>
 
 #include "state_files.hpp"
 

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace apptest {
 
@@ -31,12 +32,37 @@ struct TempDir {
   }
 };
 
+// timeseries.csv: its data rows as text fields, and the columns by name.
+struct Timeseries {
+  std::vector<std::string> names;
+  std::vector<std::vector<std::string>> rows;
+  size_t col(const std::string& name) const {
+    for (size_t k = 0; k < names.size(); ++k)
+      if (names[k] == name) return k;
+    return names.size();
+  }
+};
+inline Timeseries parse_timeseries(const std::string& text) {
+  std::istringstream in(text);
+  Timeseries t;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> fields;
+    std::istringstream ls(line);
+    for (std::string x; std::getline(ls, x, ',');) fields.push_back(x);
+    if (t.names.empty()) t.names = fields;
+    else t.rows.push_back(fields);
+  }
+  return t;
+}
+
 inline std::string read_file(const fs::path& f) {
   std::ifstream in(f, std::ios::binary);
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
 }
+inline Timeseries read_timeseries(const fs::path& f) { return parse_timeseries(read_file(f)); }
 
 // A small scene through every stage (64 disks: shaking, compression, bonding, loading
 // to 1 % with friction and cohesion; a second or two). sample_keys: extra [sample] lines.

@@ -6,49 +6,15 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <fstream>
-#include <map>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "app_run.hpp"
+#include "state_files.hpp"
 
 using apptest::TempDir;
 
 namespace {
-
-std::vector<std::vector<std::string>> csv_rows(const std::string& path) {
-  std::ifstream in(path);
-  std::string line;
-  std::vector<std::vector<std::string>> out;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#' || !(std::isdigit(line[0]) || std::isalpha(line[0]))) continue;
-    std::vector<std::string> f;
-    std::istringstream ls(line);
-    std::string x;
-    while (std::getline(ls, x, ',')) f.push_back(x);
-    out.push_back(f);
-  }
-  return out;  // the header row first
-}
-
-// The 4 numbers of `key = [a, b, c, d]` in a meta.toml.
-std::vector<double> meta_matrix(const std::string& path, const std::string& key) {
-  std::ifstream in(path);
-  std::string line;
-  while (std::getline(in, line))
-    if (line.rfind(key + " = [", 0) == 0) {
-      std::vector<double> v;
-      std::string body = line.substr(line.find('[') + 1);
-      for (char& c : body) if (c == ',' || c == ']') c = ' ';
-      std::istringstream ls(body);
-      double x;
-      while (ls >> x) v.push_back(x);
-      return v;
-    }
-  return {};
-}
 
 TEST(Outputs, CoordinationAndVoidRatioMatchTheFinalState) {
   TempDir d;
@@ -56,27 +22,26 @@ TEST(Outputs, CoordinationAndVoidRatioMatchTheFinalState) {
   int rc = -1;
   const std::string log = apptest::app_output(f + " -o " + (d.path / "out").string() + " --no-figures", &rc);
   ASSERT_EQ(rc, 0) << log;
-  const auto ts = csv_rows((d.path / "out" / "timeseries.csv").string());
-  ASSERT_GE(ts.size(), 2u);
-  std::map<std::string, size_t> col;
-  for (size_t k = 0; k < ts[0].size(); ++k) col[ts[0][k]] = k;
-  const auto& last = ts.back();
-  ASSERT_EQ(last[col["stage"]], "biaxial");
+  const apptest::Timeseries ts = apptest::read_timeseries(d.path / "out" / "timeseries.csv");
+  ASSERT_GE(ts.rows.size(), 1u);
+  const auto& last = ts.rows.back();
+  ASSERT_EQ(last.at(ts.col("stage")), "biaxial");
 
-  const std::string st = (d.path / "out" / "state" / "final").string();
-  const auto parts = csv_rows(st + "/particles.csv");
-  const auto cons = csv_rows(st + "/contacts.csv");
-  const int n = int(parts.size()) - 1;
+  // The state through the format's one reader (tested against the writer in test_checkpoint).
+  const app::StateFiles st = app::read_state_files((d.path / "out" / "state" / "final").string());
+  const int n = st.meta.n;
   ASSERT_EQ(n, 64);
+  const size_t cg = st.particles.col("gid"), cr = st.particles.col("r");
   std::vector<double> radius(static_cast<size_t>(n));
-  for (size_t k = 1; k < parts.size(); ++k) radius[size_t(std::stoi(parts[k][0]))] = std::stod(parts[k][1]);
+  for (const auto& w : st.particles.rows) radius[size_t(w[cg])] = w[cr];
   std::vector<std::vector<int>> adj(static_cast<size_t>(n));
-  for (size_t k = 1; k < cons.size(); ++k) {
-    const int i = std::stoi(cons[k][0]), j = std::stoi(cons[k][1]);
+  const size_t ci = st.contacts.col("i"), cj = st.contacts.col("j");
+  for (const auto& w : st.contacts.rows) {
+    const int i = int(w[ci]), j = int(w[cj]);
     adj[size_t(i)].push_back(j);
     adj[size_t(j)].push_back(i);
   }
-  const int nc = int(cons.size()) - 1;
+  const int nc = int(st.contacts.rows.size());
   ASSERT_GT(nc, n);
 
   // Rattlers peeled by brute force: sweep until no particle changes.
@@ -98,16 +63,15 @@ TEST(Outputs, CoordinationAndVoidRatioMatchTheFinalState) {
     }
   const double z = 2.0 * nc / n, z_nr = nk ? double(links2) / nk : 0;  // links2 counts each link twice
   EXPECT_LT(nk, n) << "no rattler: the check would not see the rule";
-  EXPECT_NEAR(std::stod(last[col["z"]]), z, 1e-5 * z);
-  EXPECT_NEAR(std::stod(last[col["z_no_rattlers"]]), z_nr, 1e-5 * z_nr);
-  EXPECT_EQ(std::stoi(last[col["n_contacts"]]), nc);
+  EXPECT_NEAR(std::stod(last.at(ts.col("z"))), z, 1e-5 * z);
+  EXPECT_NEAR(std::stod(last.at(ts.col("z_no_rattlers"))), z_nr, 1e-5 * z_nr);
+  EXPECT_EQ(std::stoi(last.at(ts.col("n_contacts"))), nc);
 
-  const auto h = meta_matrix(st + "/meta.toml", "h");
-  ASSERT_EQ(h.size(), 4u);
+  const auto& h = st.meta.h;
   double as = 0;
   for (double r : radius) as += M_PI * r * r;
   const double e = std::abs(h[0] * h[3] - h[1] * h[2]) / as - 1;
-  EXPECT_NEAR(std::stod(last[col["e"]]), e, 1e-7 * e);
+  EXPECT_NEAR(std::stod(last.at(ts.col("e"))), e, 1e-7 * e);
 }
 
 }  // namespace

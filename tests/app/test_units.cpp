@@ -43,17 +43,10 @@ std::string first_difference(const std::string& a, const std::string& b) {
 
 struct Row { std::string stage; double time, eps11; };
 std::vector<Row> rows(const std::string& csv) {
-  std::istringstream in(csv);
-  std::string line;
+  const apptest::Timeseries t = apptest::parse_timeseries(csv);
+  const size_t cs = t.col("stage"), ct = t.col("time"), ce = t.col("eps11");
   std::vector<Row> out;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#' || line.rfind("stage,", 0) == 0) continue;
-    std::istringstream ls(line);
-    std::string stage, step, time, eps11;
-    std::getline(ls, stage, ','); std::getline(ls, step, ','); std::getline(ls, time, ',');
-    std::getline(ls, eps11, ',');
-    out.push_back({stage, std::stod(time), std::stod(eps11)});
-  }
+  for (const auto& r : t.rows) out.push_back({r.at(cs), std::stod(r.at(ct)), std::stod(r.at(ce))});
   return out;
 }
 
