@@ -4,10 +4,11 @@ add_library(dem_checkpoint STATIC checkpoint_format.cpp checkpoint.cpp files.cpp
 target_include_directories(dem_checkpoint PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dem_checkpoint PUBLIC dem_kernels)
 # The state snapshot format, its reader and its meta.toml (no Kokkos): the app and the
-# analysis both read states through it, so it is built with or without the app.
+# analysis both read states through it, so it is built with or without the app. The
+# particle-size table (format/size_table) is a CSV read beside it, equally Kokkos-free.
 find_package(tomlplusplus REQUIRED)
-add_library(dem_state_files STATIC format/state_files.cpp)
-dem_host_only(format/state_files.cpp)
+add_library(dem_state_files STATIC format/state_files.cpp format/size_table.cpp)
+dem_host_only(format/state_files.cpp format/size_table.cpp)
 target_include_directories(dem_state_files PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/format)
 target_link_libraries(dem_state_files PRIVATE tomlplusplus::tomlplusplus)
 target_compile_features(dem_state_files PUBLIC cxx_std_17)

@@ -156,3 +156,10 @@ endif()
 if(TARGET dem_app)
   add_subdirectory(fuzz)
 endif()
+
+# Sample generation (host-only, no Kokkos): gtest's own main, since main.cpp brings Kokkos up.
+if(TARGET dem_sample)
+  add_executable(dem_sample_tests test_sample.cpp)
+  target_link_libraries(dem_sample_tests PRIVATE dem_sample dem_state_files GTest::gtest_main)
+  gtest_discover_tests(dem_sample_tests DISCOVERY_TIMEOUT 60)
+endif()
