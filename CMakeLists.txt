@@ -62,6 +62,7 @@ function(dem_host_only)
 endfunction()
 
 add_subdirectory(kernels)
+add_subdirectory(protocol)
 add_subdirectory(analysis)
 add_subdirectory(app)  # the app itself only with DEM_BUILD_APP
 if(DEM_BUILD_TESTS)

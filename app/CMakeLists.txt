@@ -2,7 +2,7 @@
 # every build, CUDA included.
 add_library(dem_checkpoint STATIC checkpoint_format.cpp checkpoint.cpp files.cpp)
 target_include_directories(dem_checkpoint PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(dem_checkpoint PUBLIC dem_kernels)
+target_link_libraries(dem_checkpoint PUBLIC dem_kernels dem_run_state)
 # The state snapshot format, its reader and its meta.toml (no Kokkos): the app and the
 # analysis both read states through it, so it is built with or without the app. The
 # particle-size table (format/size_table) is a CSV read beside it, equally Kokkos-free.
@@ -18,12 +18,20 @@ endif()
 
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
-add_library(dem_app STATIC scene.cpp summary.cpp state.cpp signals.cpp measures.cpp run.cpp)
+add_library(dem_app STATIC scene.cpp summary.cpp state.cpp signals.cpp results.cpp run.cpp)
 # toml++ is used only in these files, which include no Kokkos: under nvcc_wrapper (CUDA
 # builds) they are compiled by the host compiler alone, since nvcc cannot parse toml++.
 dem_host_only(scene.cpp summary.cpp)
+# summary.json names the code (git describe at configure time) and the build.
+execute_process(COMMAND git describe --always --dirty WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                OUTPUT_VARIABLE dem_version OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT dem_version)
+  set(dem_version "unknown")
+endif()
+set_source_files_properties(summary.cpp PROPERTIES COMPILE_DEFINITIONS
+  "DEM_VERSION=\"${dem_version}\";DEM_BUILD=\"${CMAKE_BUILD_TYPE} ${DEM_BACKEND} real=${DEM_REAL} native=${DEM_NATIVE} ${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}\"")
 target_include_directories(dem_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(dem_app PUBLIC dem_checkpoint dem_state_files tomlplusplus::tomlplusplus fmt::fmt)
+target_link_libraries(dem_app PUBLIC dem_checkpoint dem_state_files dem_protocol tomlplusplus::tomlplusplus fmt::fmt)
 add_executable(dem_biaxial main.cpp)
 set_target_properties(dem_biaxial PROPERTIES OUTPUT_NAME dem-biaxial)
 target_compile_definitions(dem_biaxial PRIVATE DEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,6 +1,7 @@
-// dem-biaxial: runs a biaxial scene (preparation, isotropic compression, biaxial
-// loading) and writes results and figures into an output folder; --resume continues
-// an interrupted run from its checkpoint.
+// dem-biaxial: runs a scene (a sample and a list of stages: docs/scene.md) and writes
+// results and figures into an output folder; --resume continues an interrupted run
+// from its checkpoint.
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <optional>
@@ -20,7 +21,7 @@
 #endif
 
 int main(int argc, char** argv) {
-  CLI::App cli{"dem-biaxial: periodic 2D DEM biaxial test (isotropic compression, then biaxial loading)"};
+  CLI::App cli{"dem-biaxial: periodic 2D DEM cell test (a scene's stages: shaking, compression, biaxial, shear, ...)"};
   std::string scene_file, outdir, resume;
   int threads = 0;
   bool no_figures = false;
@@ -59,6 +60,10 @@ int main(int argc, char** argv) {
 #else
   if (threads > 0) kargs.push_back("--kokkos-threads=" + std::to_string(threads));
 #endif
+  // Unbound threads unless the user says otherwise: on a shared machine a bound thread
+  // waits for its core. libgomp's own default is the same; setting it tells Kokkos so,
+  // which otherwise warns on every run (docs/performance.md).
+  setenv("OMP_PROC_BIND", "false", 0);
   std::vector<char*> kargv;
   for (auto& a : kargs) kargv.push_back(a.data());
   int kargc = int(kargv.size());

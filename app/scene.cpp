@@ -1,120 +1,361 @@
 #include "scene.hpp"
 
 #include "scene_doc.hpp"
+#include "size_table.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
 namespace app {
 
+using protocol::Axis;
+using protocol::Stage;
+
 namespace {
 
+const char* type_name(const toml::node& n) {
+  switch (n.type()) {
+    case toml::node_type::string: return "a string";
+    case toml::node_type::integer: return "an integer";
+    case toml::node_type::floating_point: return "a float";
+    case toml::node_type::boolean: return "a boolean";
+    case toml::node_type::array: return "an array";
+    case toml::node_type::table: return "a table";
+    default: return "a date/time";
+  }
+}
+
+// Reads the keys of one table; `where` names it in messages ("[sample]", "[stage shear]").
 class Reader {
  public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
+  Reader(std::string file, const toml::node* at, const toml::table* t, std::string where)
+      : file_(std::move(file)), at_(at), t_(t), where_(std::move(where)) {}
+
+  bool has(const char* key) const { return t_ && t_->get(key); }
+  const toml::node* node(const char* key) const { return t_ ? t_->get(key) : nullptr; }
+  const toml::table* table() const { return t_; }
+  const std::string& where() const { return where_; }
+  int line() const { return at_ ? int(at_->source().begin.line) : 0; }
 
   [[noreturn]] void fail(const toml::node* n, const std::string& key, const std::string& msg) const {
+    if (!n) n = at_;
     std::ostringstream os;
     os << file_;
     if (n && n->source().begin.line) os << ":" << n->source().begin.line;
-    os << ": " << key << ": " << msg;
+    os << ": " << where_ << (key.empty() ? "" : " " + key) << ": " << msg;
     throw SceneError(os.str());
   }
 
-  // Returns the section table (empty if absent); rejects keys not in `known`.
-  const toml::table* section(const toml::table& root, const std::string& name, std::set<std::string> known) {
-    const toml::node* n = root.get(name);
-    if (!n) return nullptr;
-    const toml::table* t = n->as_table();
-    if (!t) fail(n, "[" + name + "]", "must be a table");
-    for (auto&& [k, v] : *t)
-      if (!known.count(std::string(k.str())))
-        fail(&v, "[" + name + "] " + std::string(k.str()), "unknown key");
-    return t;
-  }
-
-  void number(const toml::table* t, const std::string& sec, const char* key, double& out, double lo, double hi,
-              bool lo_open = false) {
-    const toml::node* n = t ? t->get(key) : nullptr;
-    if (!n) return;
-    const std::string name = "[" + sec + "] " + key;
-    if (auto v = n->value_exact<double>()) out = *v;
-    else if (auto i = n->value_exact<int64_t>()) out = double(*i);
-    else fail(n, name, std::string("expected a number, got ") + type_name(*n));
-    if (!std::isfinite(out) || out < lo || out > hi || (lo_open && out == lo)) {
-      std::ostringstream os;
-      os << "must be in " << (lo_open ? "(" : "[") << lo << ", " << hi << "], got " << out;
-      fail(n, name, os.str());
+  // Refuses keys not in `known`; `hint` explains keys that moved.
+  void only(const std::set<std::string>& known, const std::map<std::string, std::string>& hint = {}) const {
+    if (!t_) return;
+    for (auto&& [k, v] : *t_) {
+      const std::string key(k.str());
+      if (known.count(key)) continue;
+      const auto h = hint.find(key);
+      fail(&v, key, h != hint.end() ? h->second : "unknown key");
     }
   }
 
-  void integer(const toml::table* t, const std::string& sec, const char* key, long& out, long lo, long hi) {
-    const toml::node* n = t ? t->get(key) : nullptr;
+  void number(const char* key, double& out, double lo, double hi, bool lo_open = false) const {
+    const toml::node* n = node(key);
     if (!n) return;
-    const std::string name = "[" + sec + "] " + key;
+    if (auto v = n->value_exact<double>()) out = *v;
+    else if (auto i = n->value_exact<int64_t>()) out = double(*i);
+    else fail(n, key, std::string("expected a number, got ") + type_name(*n));
+    if (!std::isfinite(out) || out < lo || out > hi || (lo_open && out == lo)) {
+      std::ostringstream os;
+      os << "must be in " << (lo_open ? "(" : "[") << lo << ", " << hi << "], got " << out;
+      fail(n, key, os.str());
+    }
+  }
+  void number(const char* key, std::optional<double>& out, double lo, double hi) const {
+    if (!has(key)) return;
+    double x = 0;
+    number(key, x, lo, hi);
+    out = x;
+  }
+
+  void integer(const char* key, long& out, long lo, long hi) const {
+    const toml::node* n = node(key);
+    if (!n) return;
     auto i = n->value_exact<int64_t>();
-    if (!i) fail(n, name, std::string("expected an integer, got ") + type_name(*n));
+    if (!i) fail(n, key, std::string("expected an integer, got ") + type_name(*n));
     if (*i < lo || *i > hi)
-      fail(n, name, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(*i));
+      fail(n, key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(*i));
     out = long(*i);
   }
 
-  void boolean(const toml::table* t, const std::string& sec, const char* key, bool& out) {
-    const toml::node* n = t ? t->get(key) : nullptr;
+  void boolean(const char* key, bool& out) const {
+    const toml::node* n = node(key);
     if (!n) return;
     auto b = n->value_exact<bool>();
-    if (!b) fail(n, "[" + sec + "] " + key, std::string("expected true or false, got ") + type_name(*n));
+    if (!b) fail(n, key, std::string("expected true or false, got ") + type_name(*n));
     out = *b;
   }
 
-  void string(const toml::table* t, const std::string& sec, const char* key, std::string& out,
-              const std::set<std::string>& choices = {}) {
-    const toml::node* n = t ? t->get(key) : nullptr;
+  void string(const char* key, std::string& out, const std::vector<std::string>& choices = {}) const {
+    const toml::node* n = node(key);
     if (!n) return;
     auto s = n->value_exact<std::string>();
-    if (!s) fail(n, "[" + sec + "] " + key, std::string("expected a string, got ") + type_name(*n));
-    if (!choices.empty() && !choices.count(*s)) {
+    if (!s) fail(n, key, std::string("expected a string, got ") + type_name(*n));
+    if (!choices.empty() && std::find(choices.begin(), choices.end(), *s) == choices.end()) {
       std::string list;
       for (auto& c : choices) list += (list.empty() ? "" : ", ") + c;
-      fail(n, "[" + sec + "] " + key, "must be one of " + list + ", got \"" + *s + "\"");
+      fail(n, key, "must be one of " + list + ", got \"" + *s + "\"");
     }
     out = *s;
   }
 
-  void numbers(const toml::table* t, const std::string& sec, const char* key, std::vector<double>& out, double lo,
-               double hi) {
-    const toml::node* n = t ? t->get(key) : nullptr;
+  void numbers(const char* key, std::vector<double>& out, double lo, double hi) const {
+    const toml::node* n = node(key);
     if (!n) return;
-    const std::string name = "[" + sec + "] " + key;
     const toml::array* a = n->as_array();
-    if (!a) fail(n, name, std::string("expected an array of numbers, got ") + type_name(*n));
+    if (!a) fail(n, key, std::string("expected an array of numbers, got ") + type_name(*n));
     out.clear();
     for (auto&& e : *a) {
       double x;
       if (auto v = e.value_exact<double>()) x = *v;
       else if (auto i = e.value_exact<int64_t>()) x = double(*i);
-      else fail(&e, name, std::string("expected numbers, got ") + type_name(e));
-      if (!(x >= lo && x <= hi)) fail(&e, name, "entries must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+      else fail(&e, key, std::string("expected numbers, got ") + type_name(e));
+      if (!(x >= lo && x <= hi)) fail(&e, key, "entries must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
       out.push_back(x);
     }
   }
 
+  // A sub-table (or inline table) key, as a Reader; absent: a Reader of nothing.
+  Reader sub(const char* key) const {
+    const toml::node* n = node(key);
+    if (n && !n->as_table()) fail(n, key, std::string("expected a table, got ") + type_name(*n));
+    return Reader(file_, n ? n : at_, n ? n->as_table() : nullptr, where_ + " " + key + ".");
+  }
+
  private:
-  static const char* type_name(const toml::node& n) {
-    switch (n.type()) {
-      case toml::node_type::string: return "a string";
-      case toml::node_type::integer: return "an integer";
-      case toml::node_type::floating_point: return "a float";
-      case toml::node_type::boolean: return "a boolean";
-      case toml::node_type::array: return "an array";
-      case toml::node_type::table: return "a table";
-      default: return "a date/time";
+  std::string file_;
+  const toml::node* at_;
+  const toml::table* t_;
+  std::string where_;
+};
+
+const char* kOldProtocol =
+    "the fixed protocol sections ([shake], [compress], [biaxial], [start]) are replaced by a list of [[stage]] "
+    "tables: scenes/quick.toml is the former default protocol written as stages (docs/scene.md, \"From the "
+    "former sections\")";
+
+Reader section(const std::string& file, const toml::table& root, const char* name) {
+  const toml::node* n = root.get(name);
+  if (n && !n->as_table())
+    Reader(file, n, nullptr, std::string("[") + name + "]").fail(n, "", "must be a table");
+  return Reader(file, n, n ? n->as_table() : nullptr, std::string("[") + name + "]");
+}
+
+void read_sample(const Reader& r, Scene& sc) {
+  protocol::SampleSpec& s = sc.sample;
+  std::string placement = "grid";
+  r.string("sizes", sc.sizes, {"uniform", "uniform_area", "bidisperse", "lognormal", "table"});
+  r.string("placement", placement, {"grid", "random", "state"});
+  // Keys that belong to one size law or placement only.
+  const std::map<std::string, std::vector<std::string>> for_kind{
+      {"r_ratio", {"uniform", "uniform_area"}}, {"size_ratio", {"bidisperse"}}, {"large_fraction", {"bidisperse"}},
+      {"sigma_ln", {"lognormal"}}, {"max_ratio", {"lognormal"}}, {"table", {"table"}}, {"table_by", {"table"}},
+      {"grid_spacing", {"grid"}}, {"solid_fraction", {"random"}}, {"state", {"state"}}};
+  r.only({"n", "seed", "sizes", "placement", "r_ratio", "size_ratio", "large_fraction", "sigma_ln", "max_ratio",
+          "table", "table_by", "grid_spacing", "solid_fraction", "state"},
+         {{"mean_diameter", "moved to [units] mean_diameter"}, {"density", "moved to [units] density"}});
+  for (const auto& [key, kinds] : for_kind) {
+    if (!r.has(key.c_str())) continue;
+    const std::string& have = (key == "grid_spacing" || key == "solid_fraction" || key == "state") ? placement : sc.sizes;
+    if (std::find(kinds.begin(), kinds.end(), have) == kinds.end())
+      r.fail(r.node(key.c_str()), key, "applies only to " + std::string(key == "grid_spacing" || key == "solid_fraction" ||
+                                                                          key == "state" ? "placement = \"" : "sizes = \"") +
+                                            kinds.front() + "\"" + (kinds.size() > 1 ? " or \"" + kinds[1] + "\"" : ""));
+  }
+  long n = s.n, seed = long(s.seed);
+  r.integer("n", n, 2, 100000000);
+  r.integer("seed", seed, 0, 1L << 62);
+  s.n = int(n);
+  s.seed = uint64_t(seed);
+  using K = protocol::SizeDistribution::Kind;
+  auto& d = s.sizes;
+  d.kind = sc.sizes == "uniform" ? K::UniformRadius : sc.sizes == "uniform_area" ? K::UniformArea
+           : sc.sizes == "bidisperse" ? K::Bidisperse : sc.sizes == "lognormal" ? K::Lognormal : K::Table;
+  r.number("r_ratio", d.r_ratio, 1, 100);
+  r.number("size_ratio", d.size_ratio, 1, 100);
+  r.number("large_fraction", d.large_fraction, 0, 1);
+  r.number("sigma_ln", d.sigma_ln, 0, 2, true);
+  r.number("max_ratio", d.max_ratio, 1, 1000, true);
+  r.number("grid_spacing", s.grid_spacing, 1, 100);
+  r.number("solid_fraction", s.solid_fraction, 0, 0.6, true);
+  r.string("table_by", sc.table_by, {"number", "mass"});
+  r.string("table", sc.table);
+  if (d.kind == K::Table) {
+    if (sc.table.empty()) r.fail(nullptr, "table", "sizes = \"table\" needs table = \"FILE.csv\" (columns diameter, cumulative)");
+    if (sc.table[0] != '/') {
+      const auto slash = sc.file.find_last_of('/');
+      if (slash != std::string::npos) sc.table = sc.file.substr(0, slash + 1) + sc.table;
+    }
+    try {
+      const SizeTable t = read_size_table(sc.table);
+      d.table_d = t.d;
+      d.table_cum = t.cum;
+    } catch (const std::exception& e) {
+      r.fail(r.node("table"), "table", e.what());
+    }
+    d.table_by_mass = sc.table_by == "mass";
+  }
+  s.placement = placement == "random" ? protocol::SampleSpec::Placement::Random : protocol::SampleSpec::Placement::Grid;
+  if (placement == "state") {
+    if (r.has("n")) r.fail(r.node("n"), "n", "placement = \"state\" takes the disks of the state");
+    r.string("state", sc.from_state);
+    if (sc.from_state.empty()) r.fail(nullptr, "state", "placement = \"state\" needs state = \"RUN/state/LABEL\"");
+    if (sc.from_state[0] != '/') {
+      const auto slash = sc.file.find_last_of('/');
+      if (slash != std::string::npos) sc.from_state = sc.file.substr(0, slash + 1) + sc.from_state;
     }
   }
-  std::string file_;
-};
+}
+
+// xx, yy, xy: "fixed", { rate = r }, { inertial = I } or { stress = s }.
+Axis read_axis(const Reader& r, const char* key) {
+  Axis a;
+  const toml::node* n = r.node(key);
+  if (!n) return a;
+  if (auto s = n->value_exact<std::string>()) {
+    if (*s != "fixed") r.fail(n, key, "must be \"fixed\", { rate = R }, { inertial = I } or { stress = S }, got \"" + *s + "\"");
+    return a;
+  }
+  const Reader t = r.sub(key);
+  t.only({"rate", "inertial", "stress"});
+  const int given = int(t.has("rate")) + int(t.has("inertial")) + int(t.has("stress"));
+  if (given != 1)
+    r.fail(n, key, given ? "one control per component: a stress or a strain rate, not both" : "give rate, inertial or stress");
+  if (t.has("stress")) {
+    a.mode = Axis::Mode::Stress;
+    t.number("stress", a.value, -1e6, 1e6);
+  } else {
+    a.mode = Axis::Mode::Rate;
+    t.number(t.has("rate") ? "rate" : "inertial", a.value, -1, 1);
+  }
+  return a;
+}
+
+Stage read_stage(const std::string& file, const toml::node& node, int index) {
+  const toml::table* tab = node.as_table();
+  if (!tab) Reader(file, &node, nullptr, "[[stage]]").fail(&node, "", "must be a table");
+  Stage st;
+  st.line = int(node.source().begin.line);
+  std::string kind = "cell";
+  Reader(file, &node, tab, "[[stage]] " + std::to_string(index + 1)).string("kind", kind, {"cell", "shake"});
+  st.kind = kind == "shake" ? protocol::Kind::Shake : protocol::Kind::Cell;
+  st.name = kind == "shake" ? "shake" : "stage" + std::to_string(index + 1);
+  Reader(file, &node, tab, "[[stage]] " + std::to_string(index + 1)).string("name", st.name);
+  if (st.name.empty() || st.name.find_first_of(",\"\n/ ") != std::string::npos)
+    Reader(file, &node, tab, "[[stage]]").fail(tab->get("name"), "name", "must be non-empty, without spaces, commas, quotes or slashes");
+  const Reader r(file, &node, tab, "[stage " + st.name + "]");
+  const bool shake = st.kind == protocol::Kind::Shake;
+  if (shake)
+    r.only({"name", "kind", "velocity", "until", "output", "set_reference"});
+  else
+    r.only({"name", "kind", "mu", "zeta", "cohesion", "rotation", "bonds", "xx", "yy", "xy", "cell_mass", "cell_damping",
+            "max_strain_rate", "set_reference", "until", "output"},
+           {{"velocity", "only for kind = \"shake\""}});
+  const double inf = HUGE_VAL;
+  r.number("velocity", st.velocity, 0, inf);
+  r.number("mu", st.mu, 0, 100);
+  r.number("zeta", st.zeta, 0, 0.99);
+  r.number("cohesion", st.cohesion, 0, 1e6);
+  r.boolean("rotation", st.rotation);
+  r.boolean("set_reference", st.set_reference);
+  std::string bonds = "keep";
+  r.string("bonds", bonds, {"keep", "all", "none"});
+  st.bonds = bonds == "all" ? protocol::Bonds::All : bonds == "none" ? protocol::Bonds::None : protocol::Bonds::Keep;
+  if (st.bonds == protocol::Bonds::All && st.cohesion <= 0)
+    r.fail(r.node("bonds"), "bonds", "\"all\" bonds the contacts with a cohesion: set cohesion > 0");
+  st.xx = read_axis(r, "xx");
+  st.yy = read_axis(r, "yy");
+  st.xy = read_axis(r, "xy");
+  r.number("cell_mass", st.cell_mass, 0, inf, true);
+  r.number("cell_damping", st.cell_damping, 0, 100);
+  r.number("max_strain_rate", st.max_strain_rate, 0, 1);
+
+  const Reader u = r.sub("until");
+  protocol::Until& un = st.until;
+  if (shake) u.only({"time", "steps"});
+  else u.only({"eps11", "eps22", "gamma", "time", "steps", "equilibrium", "q_over_p", "tau_over_sigma", "check_every"});
+  u.number("eps11", un.eps11, -0.9, 0.9);
+  u.number("eps22", un.eps22, -0.9, 0.9);
+  u.number("gamma", un.gamma, -100, 100);
+  u.number("time", un.time, 0, inf);
+  if (un.time && !(*un.time > 0)) u.fail(u.node("time"), "time", "must be > 0");
+  if (u.has("steps")) { long k = 0; u.integer("steps", k, 1, 1L << 62); un.steps = k; }
+  u.number("q_over_p", un.q_over_p, -1, 1);
+  u.number("tau_over_sigma", un.tau_over_sigma, -100, 100);
+  u.integer("check_every", un.check_every, 1, 1000000);
+  if (const toml::node* eq = u.node("equilibrium")) {
+    if (auto b = eq->value_exact<bool>()) {
+      un.equilibrium = *b;
+    } else {
+      const Reader e = u.sub("equilibrium");
+      e.only({"stress_tolerance", "ke_ratio", "unbalanced"});
+      un.equilibrium = true;
+      e.number("stress_tolerance", un.stress_tolerance, 0, 1, true);
+      e.number("ke_ratio", un.ke_ratio, 0, 1, true);
+      e.number("unbalanced", un.unbalanced, 0, 1, true);
+    }
+  }
+  // A stage must surely end: a time, a step count, or a strain limit of the driven
+  // component in the direction it moves. Everything else is measured and may never come.
+  const int drv = st.driver();
+  for (int k = 0; k < 3; ++k) {
+    const char* key = k == 0 ? "eps11" : k == 1 ? "eps22" : "gamma";
+    const auto& lim = st.strain_limit(k);
+    if (!lim) continue;
+    const Axis& a = st.axis(k);
+    if (a.mode == Axis::Mode::Fixed || (a.mode == Axis::Mode::Rate && a.value == 0))
+      u.fail(u.node(key), key, std::string("the component ") + (k == 0 ? "xx" : k == 1 ? "yy" : "xy") +
+                                   " does not move in this stage: its strain stays 0");
+    if (a.mode == Axis::Mode::Rate && (*lim > 0) != (a.value > 0))
+      u.fail(u.node(key), key, "the rate has the wrong sign for this strain: it can never be reached (strains are "
+                               "compression positive, from the stage start)");
+    if (*lim == 0) u.fail(u.node(key), key, "must not be 0 (the stage's strain starts at 0)");
+  }
+  const bool ends = un.time || un.steps || (drv >= 0 && st.strain_limit(drv));
+  if (!ends)
+    r.fail(u.table() ? u.node("equilibrium") ? u.node("equilibrium") : nullptr : nullptr, "until",
+           "no condition that surely ends the stage: give time or steps, or a strain of the component driven at a "
+           "rate (" + std::string(drv >= 0 ? (drv == 0 ? "eps11" : drv == 1 ? "eps22" : "gamma") : "none is driven") +
+           "); equilibrium, stress ratios and strains of stress-controlled components may never be met");
+
+  const Reader o = r.sub("output");
+  protocol::Output& out = st.out;
+  o.only({"rows", "every_steps", "every", "snapshots", "end_state", "peak_state"});
+  o.integer("rows", out.rows, 1, 1000000);
+  o.integer("every_steps", out.every_steps, 1, 1L << 40);
+  o.number("every", out.every, 0, 100, true);
+  o.numbers("snapshots", out.snapshots, -100, 100);
+  o.string("end_state", out.end_state);
+  o.string("peak_state", out.peak_state);
+  const int ways = int(o.has("rows")) + int(o.has("every_steps")) + int(o.has("every"));
+  if (ways > 1) o.fail(nullptr, "", "give one of rows, every_steps, every");
+  if (out.rows && !(un.time || un.steps))
+    o.fail(o.node("rows"), "rows", "needs a stage of known length (until.time or until.steps)");
+  if ((out.every > 0 || !out.snapshots.empty()) && drv < 0)
+    o.fail(o.node(out.every > 0 ? "every" : "snapshots"), out.every > 0 ? "every" : "snapshots",
+           "is a strain of the component driven at a rate, and this stage drives none");
+  if (drv >= 0) {
+    const double dir = st.axis(drv).value > 0 ? 1 : -1;
+    for (double x : out.snapshots)
+      if (dir * x <= 0) o.fail(o.node("snapshots"), "snapshots", "entries must have the sign of the driven strain's rate");
+    std::sort(out.snapshots.begin(), out.snapshots.end(), [dir](double a, double b) { return dir * a < dir * b; });
+  }
+  if (!out.peak_state.empty() && drv < 0)
+    o.fail(o.node("peak_state"), "peak_state", "needs a component driven at a rate");
+  return st;
+}
 
 }  // namespace
 
@@ -138,80 +379,76 @@ Scene parse_scene(const std::string& text, const std::string& path) {
     os << path << ":" << e.source().begin.line << ": syntax error: " << e.description();
     throw SceneError(os.str());
   }
-  Reader rd(path);
   sc.doc = doc;
   const toml::table& root = doc->table;
-  const std::set<std::string> sections{"sample", "contact", "numerics", "shake", "compress", "biaxial", "start", "output"};
-  for (auto&& [k, v] : root)
-    if (!sections.count(std::string(k.str()))) rd.fail(&v, std::string(k.str()), "unknown section or key");
+  const std::set<std::string> top{"units", "sample", "contact", "numerics", "output", "stage"};
+  const std::set<std::string> old{"shake", "compress", "biaxial", "start"};
+  for (auto&& [k, v] : root) {
+    const std::string key(k.str());
+    if (old.count(key)) Reader(path, &v, nullptr, "[" + key + "]").fail(&v, "", kOldProtocol);
+    if (!top.count(key)) Reader(path, &v, nullptr, key).fail(&v, "", "unknown section or key");
+  }
 
-  const double inf = HUGE_VAL;
-  long n = sc.n, seed = sc.seed, sort_every = sc.sort_every;
-  auto* s = rd.section(root, "sample", {"n", "r_ratio", "seed", "grid_spacing", "mean_diameter", "density"});
-  rd.integer(s, "sample", "n", n, 2, 100000000);
-  rd.number(s, "sample", "r_ratio", sc.r_ratio, 1, 100);
-  rd.integer(s, "sample", "seed", seed, 0, 1L << 62);
-  rd.number(s, "sample", "grid_spacing", sc.grid_spacing, 1, 100);
-  rd.number(s, "sample", "mean_diameter", sc.mean_diameter, 1e-6, 1e6);
-  rd.number(s, "sample", "density", sc.density, 1e-6, 1e6);
+  const Reader un = section(path, root, "units");
+  un.only({"sigma0", "mean_diameter", "density"});
+  un.number("sigma0", sc.units.sigma0, 0, HUGE_VAL, true);
+  un.number("mean_diameter", sc.units.mean_diameter, 1e-6, 1e6);
+  un.number("density", sc.units.density, 1e-6, 1e6);
+  sc.sample.mean_diameter = sc.units.mean_diameter;
 
-  auto* c = rd.section(root, "contact", {"kappa", "kn_over_kt", "zeta"});
-  rd.number(c, "contact", "kappa", sc.kappa, 0, inf, true);
-  rd.number(c, "contact", "kn_over_kt", sc.kn_over_kt, 0, inf, true);
-  rd.number(c, "contact", "zeta", sc.zeta, 0, 0.99);
+  read_sample(section(path, root, "sample"), sc);
 
-  auto* nm = rd.section(root, "numerics", {"integrator", "dt_fraction", "skin", "sort_every", "check_stability"});
-  rd.string(nm, "numerics", "integrator", sc.integrator, {"gear", "verlet"});
-  rd.number(nm, "numerics", "dt_fraction", sc.dt_fraction, 0, 1, true);
-  rd.number(nm, "numerics", "skin", sc.skin, 0, 10, true);
-  rd.integer(nm, "numerics", "sort_every", sort_every, 0, 1000000);
-  rd.boolean(nm, "numerics", "check_stability", sc.check_stability);
+  const Reader c = section(path, root, "contact");
+  c.only({"kappa", "kn_over_kt"}, {{"zeta", "is a stage's: set zeta in each [[stage]]"}});
+  c.number("kappa", sc.kappa, 0, HUGE_VAL, true);
+  c.number("kn_over_kt", sc.kn_over_kt, 0, HUGE_VAL, true);
 
-  auto* sh = rd.section(root, "shake", {"enabled", "velocity", "time"});
-  rd.boolean(sh, "shake", "enabled", sc.shake);
-  rd.number(sh, "shake", "velocity", sc.shake_velocity, 0, inf);
-  rd.number(sh, "shake", "time", sc.shake_time, 0, inf);
+  const Reader nm = section(path, root, "numerics");
+  nm.only({"integrator", "dt_fraction", "skin", "sort_every", "check_stability"});
+  long sort_every = sc.sort_every;
+  nm.string("integrator", sc.integrator, {"gear", "verlet"});
+  nm.number("dt_fraction", sc.dt_fraction, 0, 1, true);
+  nm.number("skin", sc.skin, 0, 10, true);
+  nm.integer("sort_every", sort_every, 0, 1000000);
+  nm.boolean("check_stability", sc.check_stability);
+  sc.sort_every = int(sort_every);
+  sc.sample.skin = sc.skin * sc.units.mean_diameter;
 
-  auto* cp = rd.section(root, "compress", {"enabled", "sigma0", "cell_mass", "cell_damping", "stress_tolerance",
-                                          "ke_ratio", "unbalanced", "max_time", "max_strain_rate"});
-  rd.boolean(cp, "compress", "enabled", sc.compress);
-  rd.number(cp, "compress", "sigma0", sc.sigma0, 0, inf, true);
-  rd.number(cp, "compress", "cell_mass", sc.cell_mass, 0, inf, true);
-  rd.number(cp, "compress", "cell_damping", sc.cell_damping, 0, 100);
-  rd.number(cp, "compress", "stress_tolerance", sc.stress_tolerance, 0, 1, true);
-  rd.number(cp, "compress", "ke_ratio", sc.ke_ratio, 0, 1, true);
-  rd.number(cp, "compress", "unbalanced", sc.unbalanced, 0, 1, true);
-  rd.number(cp, "compress", "max_time", sc.max_time, 0, inf, true);
-  rd.number(cp, "compress", "max_strain_rate", sc.max_strain_rate, 0, 1, true);
+  const Reader out = section(path, root, "output");
+  out.only({"progress_seconds", "checkpoint_minutes", "checkpoint_steps"});
+  out.number("progress_seconds", sc.progress_seconds, 0, HUGE_VAL, true);
+  out.number("checkpoint_minutes", sc.checkpoint_minutes, 0, HUGE_VAL);
+  out.integer("checkpoint_steps", sc.checkpoint_steps, 0, 1L << 62);
 
-  auto* bx = rd.section(root, "biaxial", {"enabled", "inertial_number", "final_strain", "mu", "cohesion",
-                                         "reequilibrate", "snapshots", "output_strain", "cell_mass", "cell_damping"});
-  rd.boolean(bx, "biaxial", "enabled", sc.biaxial);
-  rd.number(bx, "biaxial", "inertial_number", sc.inertial_number, 0, 1, true);
-  rd.number(bx, "biaxial", "final_strain", sc.final_strain, 0, 0.5, true);
-  rd.number(bx, "biaxial", "mu", sc.mu, 0, 100);
-  rd.number(bx, "biaxial", "cohesion", sc.cohesion, 0, 1e6);
-  rd.boolean(bx, "biaxial", "reequilibrate", sc.reequilibrate);
-  rd.number(bx, "biaxial", "cell_mass", sc.biaxial_cell_mass, 0, inf, true);
-  rd.number(bx, "biaxial", "cell_damping", sc.biaxial_cell_damping, 0, 100);
-  rd.numbers(bx, "biaxial", "snapshots", sc.snapshots, 0, 0.5);
-  rd.number(bx, "biaxial", "output_strain", sc.output_strain, 0, 0.5, true);
-
-  auto* st = rd.section(root, "start", {"from_state"});
-  rd.string(st, "start", "from_state", sc.from_state);
-
-  auto* out = rd.section(root, "output", {"progress_seconds", "checkpoint_minutes", "checkpoint_steps"});
-  rd.number(out, "output", "progress_seconds", sc.progress_seconds, 0, inf, true);
-  rd.number(out, "output", "checkpoint_minutes", sc.checkpoint_minutes, 0, inf);
-  rd.integer(out, "output", "checkpoint_steps", sc.checkpoint_steps, 0, 1L << 62);
-
-  sc.n = int(n); sc.seed = seed; sc.sort_every = int(sort_every);
-  if (!sc.from_state.empty()) {
-    // Relative to the scene file's folder.
-    if (sc.from_state[0] != '/') {
-      const auto slash = path.find_last_of('/');
-      if (slash != std::string::npos) sc.from_state = path.substr(0, slash + 1) + sc.from_state;
+  const toml::node* stages = root.get("stage");
+  const toml::array* list = stages ? stages->as_array() : nullptr;
+  if (!list || list->empty())
+    throw SceneError(path + (stages ? ":" + std::to_string(stages->source().begin.line) : "") +
+                     ": [[stage]]: a scene needs at least one [[stage]] (docs/scene.md)");
+  std::map<std::string, int> names, labels{{"blowup", 0}};
+  for (size_t i = 0; i < list->size(); ++i) {
+    Stage st = read_stage(path, *list->get(i), int(i));
+    const Reader r(path, list->get(i), list->get(i)->as_table(), "[stage " + st.name + "]");
+    if (names.count(st.name))
+      r.fail(nullptr, "name", "\"" + st.name + "\" is also the name of the stage at line " + std::to_string(names[st.name]));
+    names[st.name] = st.line;
+    // Each state label is written once per run.
+    std::vector<std::string> own{st.out.end_state, st.out.peak_state};
+    const int d = st.driver();
+    for (double x : st.out.snapshots) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%s%05.2f", d == 0 ? "eps" : d == 1 ? "eps22_" : "gamma", 100 * x);
+      own.push_back(buf);
     }
+    for (const auto& l : own) {
+      if (l.empty()) continue;
+      if (l.find_first_of("/ \n\"") != std::string::npos) r.fail(nullptr, "output", "state label \"" + l + "\" has a space, quote or slash");
+      if (labels.count(l))
+        r.fail(nullptr, "output", "state \"" + l + "\" is also written " +
+                                      (labels[l] ? "by the stage at line " + std::to_string(labels[l]) : "on a blow-up"));
+      labels[l] = st.line;
+    }
+    sc.stages.push_back(std::move(st));
   }
   return sc;
 }

@@ -5,15 +5,12 @@
 #include <string>
 #include <vector>
 
+#include "run_state.hpp"
 #include "simulation.hpp"
 
 namespace app {
 
-struct RunFrame {
-  std::string stage;
-  dem::Mat2 h_ref;             // strain reference (start of biaxial loading)
-  std::vector<double> s0;      // unwrapped reduced positions at h_ref, by gid (x, y)
-};
+using protocol::RunFrame;
 
 void write_state(const std::string& dir, const std::string& label, const dem::Simulation& sim,
                  const RunFrame& frame);

@@ -4,7 +4,88 @@
 
 #include "scene_doc.hpp"
 
+#ifndef DEM_VERSION
+#define DEM_VERSION "unknown"
+#endif
+#ifndef DEM_BUILD
+#define DEM_BUILD "unknown"
+#endif
+
 namespace app {
+
+namespace {
+
+using protocol::Axis;
+
+toml::array array_of(const std::vector<double>& v) {
+  toml::array a;
+  for (double x : v) a.push_back(x);
+  return a;
+}
+
+toml::table axis(const Axis& a) {
+  if (a.mode == Axis::Mode::Fixed) return toml::table{{"mode", "fixed"}};
+  return toml::table{{a.mode == Axis::Mode::Stress ? "stress" : "rate", a.value}};
+}
+
+}  // namespace
+
+// Every value the run used, defaults included, in the scene's structure.
+toml::table effective_scene(const Scene& sc) {
+  const auto& s = sc.sample;
+  const auto& d = s.sizes;
+  toml::table sample{{"seed", int64_t(s.seed)}, {"sizes", sc.sizes}};
+  if (sc.from_state.empty()) sample.insert("n", s.n);
+  if (sc.sizes == "uniform" || sc.sizes == "uniform_area") sample.insert("r_ratio", d.r_ratio);
+  if (sc.sizes == "bidisperse") { sample.insert("size_ratio", d.size_ratio); sample.insert("large_fraction", d.large_fraction); }
+  if (sc.sizes == "lognormal") { sample.insert("sigma_ln", d.sigma_ln); sample.insert("max_ratio", d.max_ratio); }
+  if (sc.sizes == "table") { sample.insert("table", sc.table); sample.insert("table_by", sc.table_by); }
+  if (!sc.from_state.empty()) { sample.insert("placement", "state"); sample.insert("state", sc.from_state); }
+  else if (s.placement == protocol::SampleSpec::Placement::Grid) { sample.insert("placement", "grid"); sample.insert("grid_spacing", s.grid_spacing); }
+  else { sample.insert("placement", "random"); sample.insert("solid_fraction", s.solid_fraction); }
+  toml::table t{
+      {"units", toml::table{{"sigma0", sc.units.sigma0}, {"mean_diameter", sc.units.mean_diameter}, {"density", sc.units.density}}},
+      {"sample", sample},
+      {"contact", toml::table{{"kappa", sc.kappa}, {"kn_over_kt", sc.kn_over_kt}}},
+      {"numerics", toml::table{{"integrator", sc.integrator}, {"dt_fraction", sc.dt_fraction}, {"skin", sc.skin},
+                               {"sort_every", sc.sort_every}, {"check_stability", sc.check_stability}}},
+      {"output", toml::table{{"progress_seconds", sc.progress_seconds}, {"checkpoint_minutes", sc.checkpoint_minutes},
+                             {"checkpoint_steps", int64_t(sc.checkpoint_steps)}}}};
+  toml::array stages;
+  for (const auto& st : sc.stages) {
+    const auto& u = st.until;
+    toml::table until{{"check_every", int64_t(u.check_every)}};
+    if (u.eps11) until.insert("eps11", *u.eps11);
+    if (u.eps22) until.insert("eps22", *u.eps22);
+    if (u.gamma) until.insert("gamma", *u.gamma);
+    if (u.time) until.insert("time", *u.time);
+    if (u.steps) until.insert("steps", int64_t(*u.steps));
+    if (u.q_over_p) until.insert("q_over_p", *u.q_over_p);
+    if (u.tau_over_sigma) until.insert("tau_over_sigma", *u.tau_over_sigma);
+    if (u.equilibrium)
+      until.insert("equilibrium", toml::table{{"stress_tolerance", u.stress_tolerance}, {"ke_ratio", u.ke_ratio},
+                                              {"unbalanced", u.unbalanced}});
+    const auto& o = st.out;
+    toml::table out{{"rows", int64_t(o.rows)}, {"every_steps", int64_t(o.every_steps)}, {"every", o.every},
+                    {"snapshots", array_of(o.snapshots)}, {"end_state", o.end_state}, {"peak_state", o.peak_state}};
+    toml::table stage{{"name", st.name}, {"until", until}, {"output", out}, {"set_reference", st.set_reference}};
+    if (st.kind == protocol::Kind::Shake) {
+      stage.insert("kind", "shake");
+      stage.insert("velocity", st.velocity);
+    } else {
+      stage.insert("kind", "cell");
+      const char* bonds = st.bonds == protocol::Bonds::All ? "all" : st.bonds == protocol::Bonds::None ? "none" : "keep";
+      for (auto&& [k, v] : toml::table{{"mu", st.mu}, {"zeta", st.zeta}, {"cohesion", st.cohesion},
+                                       {"rotation", st.rotation}, {"bonds", bonds}, {"xx", axis(st.xx)},
+                                       {"yy", axis(st.yy)}, {"xy", axis(st.xy)}, {"cell_mass", st.cell_mass},
+                                       {"cell_damping", st.cell_damping}, {"max_strain_rate", st.max_strain_rate}})
+        stage.insert(k, v);
+    }
+    stages.push_back(std::move(stage));
+  }
+  t.insert("stage", std::move(stages));
+  return t;
+}
 
 std::string summary_json(const SummaryFields& fields, const Scene& scene) {
   toml::table sum;
@@ -19,7 +100,9 @@ std::string summary_json(const SummaryFields& fields, const Scene& scene) {
     }
     std::visit([&](const auto& v) { t->insert_or_assign(path.substr(a), v); }, field.second);
   }
-  if (scene.doc) sum.insert("scene", scene.doc->table);
+  sum.insert("scene", effective_scene(scene));
+  sum.insert("version", DEM_VERSION);
+  sum.insert("build", DEM_BUILD);
   std::ostringstream os;
   os << toml::json_formatter(sum) << "\n";
   return os.str();

@@ -21,3 +21,10 @@ if(TARGET dem_app)
   target_link_libraries(dem_checkpoint_tests PRIVATE dem_app GTest::gtest)
   gtest_discover_tests(dem_checkpoint_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OMP_PROC_BIND=false")
 endif()
+
+# The scene format's stage form gives the rows of the code before stages, byte for byte.
+if(TARGET dem_biaxial)
+  add_test(NAME app_stages_reproduce_the_fixed_protocol
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/same_as_before.sh $<TARGET_FILE:dem_biaxial> ${CMAKE_CURRENT_BINARY_DIR}/same_as_before)
+  set_tests_properties(app_stages_reproduce_the_fixed_protocol PROPERTIES TIMEOUT 300 ENVIRONMENT "OMP_PROC_BIND=false")
+endif()

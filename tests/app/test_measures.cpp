@@ -18,15 +18,15 @@ double q_of(double e) {
   if (e <= kEndDrop) return kPeak + (kRes - kPeak) * (e - kPeakEps) / (kEndDrop - kPeakEps);
   return kRes + kSlope * (e - kEndDrop);
 }
-std::vector<app::CurvePoint> curve() {
-  std::vector<app::CurvePoint> c;
+std::vector<protocol::CurvePoint> curve() {
+  std::vector<protocol::CurvePoint> c;
   for (int k = 0; k * kStep <= kEnd + 1e-12; ++k) c.push_back({k * kStep, q_of(k * kStep)});
   return c;
 }
 
 TEST(CurveMeasures, PeakResidualAndOnsetOfAKnownCurve) {
   const auto c = curve();
-  const app::CurveMeasures m = app::curve_measures(c);
+  const protocol::CurveMeasures m = protocol::curve_measures(c);
   EXPECT_DOUBLE_EQ(m.peak_q, kPeak);
   EXPECT_NEAR(m.peak_eps11, kPeakEps, 1e-12);
   // Residual: the mean over eps >= 6 % of a line, its value at the middle, 7 %
@@ -41,14 +41,14 @@ TEST(CurveMeasures, PeakResidualAndOnsetOfAKnownCurve) {
 }
 
 TEST(CurveMeasures, FirstOfEqualPeaksAndNoDrop) {
-  std::vector<app::CurvePoint> c{{0, 0}, {0.001, 2}, {0.002, 1}, {0.003, 2}, {0.004, 1.5}};
-  const auto m = app::curve_measures(c);
+  std::vector<protocol::CurvePoint> c{{0, 0}, {0.001, 2}, {0.002, 1}, {0.003, 2}, {0.004, 1.5}};
+  const auto m = protocol::curve_measures(c);
   EXPECT_EQ(m.peak_eps11, 0.001);
   // A curve still rising at its end: no residual state, onset at the end.
-  std::vector<app::CurvePoint> up;
+  std::vector<protocol::CurvePoint> up;
   for (int k = 0; k <= 20; ++k) up.push_back({k * 1e-3, double(k)});
-  EXPECT_EQ(app::curve_measures(up).onset_eps11, 0.02);
-  EXPECT_EQ(app::curve_measures({}).peak_q, 0);
+  EXPECT_EQ(protocol::curve_measures(up).onset_eps11, 0.02);
+  EXPECT_EQ(protocol::curve_measures({}).peak_q, 0);
 }
 
 // Three disks, two of them overlapping by half a radius: the solid area is the sum of
@@ -60,11 +60,11 @@ TEST(VoidRatio, SolidAreaCountsOverlapsInEachDisk) {
   r(0) = 0.5; r(1) = 0.5; r(2) = 0.3;
   Kokkos::deep_copy(p.radius, r);
   const double as = M_PI * (0.25 + 0.25 + 0.09);
-  EXPECT_NEAR(app::solid_area(p), as, 1e-15);
+  EXPECT_NEAR(protocol::solid_area(p), as, 1e-15);
   const double area = 4.0;
-  EXPECT_NEAR(app::void_ratio(area, app::solid_area(p)), (area - as) / as, 1e-15);
+  EXPECT_NEAR(protocol::void_ratio(area, protocol::solid_area(p)), (area - as) / as, 1e-15);
   p.material.rho = 2;
-  EXPECT_NEAR(app::total_mass(p), 2 * as, 1e-14);
+  EXPECT_NEAR(protocol::total_mass(p), 2 * as, 1e-14);
 }
 
 }  // namespace

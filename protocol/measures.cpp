@@ -4,7 +4,7 @@
 
 #include "block_reduce.hpp"
 
-namespace app {
+namespace protocol {
 
 double total_mass(const dem::Particles& p) {
   auto rad = p.radius;
@@ -45,4 +45,4 @@ CurveMeasures curve_measures(const std::vector<CurvePoint>& curve) {
   return m;
 }
 
-}  // namespace app
+}  // namespace protocol

@@ -6,7 +6,7 @@
 
 #include "particles.hpp"
 
-namespace app {
+namespace protocol {
 
 // Sums in a fixed order: the cell's mass is set from the total mass, so the dynamics
 // must not depend on how the threads split the sum.
@@ -26,4 +26,4 @@ struct CurveMeasures {
 // The loading curve in the order it was recorded (eps11 increasing); empty: all zero.
 CurveMeasures curve_measures(const std::vector<CurvePoint>& curve);
 
-}  // namespace app
+}  // namespace protocol

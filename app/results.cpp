@@ -1,0 +1,71 @@
+#include "results.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "measures.hpp"
+
+namespace app {
+
+using protocol::Axis;
+using protocol::Row;
+
+namespace {
+
+const char* kStrain[3] = {"eps11", "eps22", "gamma"};
+
+void put_row(SummaryFields& f, const std::string& prefix, const Row& r) {
+  for (const auto& c : protocol::kRowColumns) {
+    const std::string name = c.name;
+    if (name == "step" || name == "n_contacts" || name == "n_cohesive" || name == "n_broken")
+      f.push_back({prefix + name, int64_t(r.*c.field)});
+    else
+      f.push_back({prefix + name, r.*c.field});
+  }
+}
+
+}  // namespace
+
+SummaryFields result_fields(const Scene& sc, const protocol::RunState& run) {
+  SummaryFields f;
+  double control_max = 0;
+  bool controlled = false;
+  for (size_t i = 0; i < run.ends.size() && i < sc.stages.size(); ++i) {
+    const protocol::Stage& st = sc.stages[i];
+    const std::string at = "stages." + st.name + ".";
+    put_row(f, at + "end.", run.ends[i]);
+    if (!st.out.end_state.empty()) put_row(f, st.out.end_state + ".", run.ends[i]);
+    const int d = st.driver();
+    if (d < 0) continue;
+    std::vector<const Row*> rows;
+    for (const Row& r : run.rows)
+      if (r.stage == st.name) rows.push_back(&r);
+    // How well the stress-controlled components held their targets while driven.
+    const double Row::*stress[3] = {&Row::s11, &Row::s22, &Row::s12};
+    const char* sname[3] = {"s11", "s22", "s12"};
+    for (int k = 0; k < 3; ++k) {
+      const Axis& a = st.axis(k);
+      if (a.mode != Axis::Mode::Stress) continue;
+      double err = 0;
+      for (const Row* r : rows) err = std::max(err, std::abs(r->*stress[k] - a.value));
+      f.push_back({at + "control." + sname[k] + "_error_max", err});
+      control_max = std::max(control_max, err);
+      controlled = true;
+    }
+    if (st.out.peak_state.empty() || rows.empty()) continue;
+    // The loading curve in the direction of the driven strain.
+    const double Row::*x = d == 0 ? &Row::eps11 : d == 1 ? &Row::eps22 : &Row::gamma;
+    const double dir = st.axis(d).value > 0 ? 1 : -1;
+    std::vector<protocol::CurvePoint> curve;
+    for (const Row* r : rows) curve.push_back({dir * (r->*x), d == 2 ? std::abs(r->s12) : r->q});
+    const protocol::CurveMeasures m = protocol::curve_measures(curve);
+    const std::string y = d == 2 ? "s12" : "q_over_s0", xs = kStrain[d];
+    const std::string peak = st.out.peak_state == "peak" ? "" : st.out.peak_state + "_";
+    f.insert(f.end(), {{peak + "peak." + xs, dir * m.peak_eps11}, {peak + "peak." + y, m.peak_q},
+                       {peak + "residual." + y, m.residual_q}, {peak + "residual.onset_" + xs, dir * m.onset_eps11}});
+  }
+  if (controlled) f.push_back({"control.stress_error_max", control_max});
+  return f;
+}
+
+}  // namespace app
