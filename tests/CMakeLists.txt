@@ -163,3 +163,10 @@ if(TARGET dem_sample)
   target_link_libraries(dem_sample_tests PRIVATE dem_sample dem_state_files GTest::gtest_main)
   gtest_discover_tests(dem_sample_tests DISCOVERY_TIMEOUT 60)
 endif()
+
+# The stage functions of the protocol library against kinematics and cell constraints.
+if(TARGET dem_protocol)
+  add_executable(dem_protocol_tests main.cpp test_protocol.cpp)
+  target_link_libraries(dem_protocol_tests PRIVATE dem_protocol GTest::gtest)
+  gtest_discover_tests(dem_protocol_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OMP_PROC_BIND=false")
+endif()

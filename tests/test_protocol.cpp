@@ -1,0 +1,138 @@
+// The stage functions (protocol/stages) against kinematics and the cell's constraints:
+// homogeneous cell strain moves free disks affinely, a strain-controlled component at
+// zero rate does not move, and an oedometric stage keeps the lateral strain at zero.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "helpers.hpp"
+#include "measures.hpp"
+#include "stages.hpp"
+
+namespace {
+
+using dem::Mat2;
+using dem::real;
+using protocol::Axis;
+using protocol::Stage;
+
+Axis rate(double r) { return {Axis::Mode::Rate, r}; }
+Axis stress(double s) { return {Axis::Mode::Stress, s}; }
+
+protocol::RunState run_state(const dem::Simulation& sim) {
+  protocol::RunState run;
+  run.total_mass = protocol::total_mass(sim.p);
+  run.solid_area = protocol::solid_area(sim.p);
+  run.frame.h_ref = sim.cell.h;
+  return run;
+}
+
+// 16 disks of radius 0.25 on a 4 x 4 grid of pitch 5, at rest: out of contact however
+// the cell moves below.
+dem::Simulation free_disks() {
+  std::vector<dem::test::Disk> d;
+  for (int i = 0; i < 16; ++i) d.push_back({2.5 + 5.0 * (i % 4), 2.5 + 5.0 * (i / 4), 0.25});
+  dem::Simulation sim = dem::test::make_sim(Mat2{20, 0, 0, 20}, d);
+  sim.dt = real(0.01);
+  return sim;
+}
+
+// Every control mode, and mixes of them: the disks feel no force, so their reduced
+// coordinates stay what they were, to the last bit, while the cell strains; a
+// rate-controlled component follows h = h0 (1 - rate t / t*) (xy: h12 = rate h22 t / t*);
+// fixed components do not move at all.
+TEST(Protocol, HomogeneousCellStrainMovesFreeDisksAffinely) {
+  struct Case { const char* name; Axis xx, yy, xy; };
+  const Case cases[] = {
+      {"xx rate", rate(2e-2), {}, {}},
+      {"yy extension", {}, rate(-2e-2), {}},
+      {"xy shear", {}, {}, rate(5e-2)},
+      {"pure shear", rate(2e-2), rate(-2e-2), {}},
+      {"stress xx yy", stress(1), stress(1), {}},
+      {"simple shear at stress", {}, stress(1), rate(5e-2)},
+      {"stress on all three", stress(1), stress(0.5), stress(0.2)},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    dem::Simulation sim = free_disks();
+    protocol::RunState run = run_state(sim);
+    protocol::Protocol proto(sim, run, protocol::Units{}, 1);
+    Stage st;
+    st.name = "move";
+    st.xx = c.xx; st.yy = c.yy; st.xy = c.xy;
+    st.cell_mass = 1e4;  // stress targets against no contacts: a slow cell
+    st.until.steps = 1000;
+    const auto s0 = dem::test::snapshot(sim.p, sim.cell.h);
+    const Mat2 h0 = sim.cell.h;
+    protocol::Sink sink;
+    proto.begin(st, 0, true);
+    proto.advance_stage(st, sink);
+    const auto s1 = dem::test::snapshot(sim.p, sim.cell.h);
+    for (size_t i = 0; i < s0.s.size(); ++i) {
+      EXPECT_EQ(s1.unwrapped[i].x, s0.unwrapped[i].x);
+      EXPECT_EQ(s1.unwrapped[i].y, s0.unwrapped[i].y);
+    }
+    const Mat2 h = sim.cell.h;
+    EXPECT_EQ(h.yx, 0) << "h21 is held: no rigid rotation";
+    const double t = double(sim.time);
+    const Axis* ax[3] = {&c.xx, &c.yy, &c.xy};
+    const double now[3] = {double(h.xx), double(h.yy), double(h.xy)};
+    const double was[3] = {double(h0.xx), double(h0.yy), double(h0.xy)};
+    for (int k = 0; k < 3; ++k) {
+      if (ax[k]->mode == Axis::Mode::Fixed) EXPECT_EQ(now[k], was[k]) << "component " << k;
+      if (ax[k]->mode != Axis::Mode::Rate) continue;
+      const double expect = k < 2 ? was[k] * (1 - ax[k]->value * t) : double(h0.yy) * ax[k]->value * t;
+      EXPECT_NEAR(now[k], expect, 1e-12 * std::abs(was[k == 2 ? 1 : k])) << "component " << k;
+    }
+    if (c.xx.mode == Axis::Mode::Stress) EXPECT_LT(h.xx, h0.xx) << "no contact stress: the target compresses";
+  }
+}
+
+// Oedometric compression and unloading of a frictional packing: h22 and h12 are held,
+// so eps22 and gamma are exactly 0 in every row, while sigma22 / sigma11 = K0 < 1.
+TEST(Protocol, OedometricStagesKeepTheLateralStrainAtZero) {
+  dem::Simulation sim = dem::test::make_sim(Mat2{9, 0, 0, 9}, dem::test::random_disks(64, Mat2{9, 0, 0, 9}, 1.5, 7));
+  sim.dt = real(0.1) * sim.contact_time();
+  protocol::RunState run = run_state(sim);
+  protocol::Protocol proto(sim, run, protocol::Units{}, 1);
+  Stage compress;
+  compress.name = "compress";
+  compress.zeta = 0.1;
+  compress.xx = stress(1); compress.yy = stress(1);
+  compress.cell_damping = 0.1;
+  compress.until.equilibrium = true;
+  compress.until.stress_tolerance = 1e-2; compress.until.ke_ratio = 1e-3; compress.until.unbalanced = 1e-2;
+  compress.until.time = 400;
+  compress.set_reference = true;
+  Stage load;
+  load.name = "load";
+  load.mu = 0.5; load.zeta = 0.1;
+  load.xx = rate(1e-3);
+  load.until.eps11 = 0.005;
+  load.out.every = 5e-4;
+  Stage unload = load;
+  unload.name = "unload";
+  unload.xx = rate(-1e-3);
+  unload.until.eps11 = -0.004;
+  protocol::Sink sink;
+  proto.run({compress, load, unload}, sink);
+  ASSERT_EQ(run.stage, 3);
+  int rows = 0;
+  double k0_loaded = 0;
+  for (const auto& r : run.rows) {
+    if (r.stage == "compress") continue;
+    ++rows;
+    EXPECT_EQ(r.eps22, 0);
+    EXPECT_EQ(r.gamma, 0);
+    if (r.stage == "load") k0_loaded = r.s22 / r.s11;
+    std::printf("%-7s eps11 %.5f  s11 %.4f  s22 %.4f  K0 %.4f\n", r.stage.c_str(), r.eps11, r.s11, r.s22, r.s22 / r.s11);
+  }
+  EXPECT_GE(rows, 18);
+  EXPECT_NEAR(run.ends[1].eps11, 0.005, 1e-4) << "loading ends at its strain";
+  EXPECT_NEAR(run.ends[2].eps11, 0.001, 1e-4) << "unloading takes 0.4 % off";
+  EXPECT_GT(run.ends[1].s11, run.ends[0].s11) << "compression raises the axial stress";
+  EXPECT_GT(k0_loaded, 0);
+  EXPECT_LT(k0_loaded, 1) << "the axial stress leads in oedometric loading";
+}
+
+}  // namespace
