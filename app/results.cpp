@@ -57,7 +57,7 @@ SummaryFields result_fields(const Scene& sc, const protocol::RunState& run) {
     const double Row::*x = d == 0 ? &Row::eps11 : d == 1 ? &Row::eps22 : &Row::gamma;
     const double dir = st.axis(d).value > 0 ? 1 : -1;
     std::vector<protocol::CurvePoint> curve;
-    for (const Row* r : rows) curve.push_back({dir * (r->*x), d == 2 ? std::abs(r->s12) : r->q});
+    for (const Row* r : rows) curve.push_back({dir * (r->*x), d == 2 ? std::abs(r->s12) : std::abs(r->q)});
     const protocol::CurveMeasures m = protocol::curve_measures(curve);
     const std::string y = d == 2 ? "s12" : "q_over_s0", xs = kStrain[d];
     const std::string peak = st.out.peak_state == "peak" ? "" : st.out.peak_state + "_";

@@ -32,8 +32,8 @@ const char* type_name(const toml::node& n) {
 // Reads the keys of one table; `where` names it in messages ("[sample]", "[stage shear]").
 class Reader {
  public:
-  Reader(std::string file, const toml::node* at, const toml::table* t, std::string where)
-      : file_(std::move(file)), at_(at), t_(t), where_(std::move(where)) {}
+  Reader(std::string file, const toml::node* at, const toml::table* t, std::string where, bool sub = false)
+      : file_(std::move(file)), at_(at), t_(t), where_(std::move(where)), sub_(sub) {}
 
   bool has(const char* key) const { return t_ && t_->get(key); }
   const toml::node* node(const char* key) const { return t_ ? t_->get(key) : nullptr; }
@@ -46,7 +46,7 @@ class Reader {
     std::ostringstream os;
     os << file_;
     if (n && n->source().begin.line) os << ":" << n->source().begin.line;
-    os << ": " << where_ << (key.empty() ? "" : " " + key) << ": " << msg;
+    os << ": " << where_ << (key.empty() ? "" : (sub_ ? "." : " ") + key) << ": " << msg;
     throw SceneError(os.str());
   }
 
@@ -131,7 +131,7 @@ class Reader {
   Reader sub(const char* key) const {
     const toml::node* n = node(key);
     if (n && !n->as_table()) fail(n, key, std::string("expected a table, got ") + type_name(*n));
-    return Reader(file_, n ? n : at_, n ? n->as_table() : nullptr, where_ + " " + key + ".");
+    return Reader(file_, n ? n : at_, n ? n->as_table() : nullptr, where_ + " " + key, true);
   }
 
  private:
@@ -139,6 +139,7 @@ class Reader {
   const toml::node* at_;
   const toml::table* t_;
   std::string where_;
+  bool sub_;  // a table inside a section: keys are named "until.eps11"
 };
 
 const char* kOldProtocol =
@@ -292,7 +293,7 @@ Stage read_stage(const std::string& file, const toml::node& node, int index) {
   u.number("time", un.time, 0, inf);
   if (un.time && !(*un.time > 0)) u.fail(u.node("time"), "time", "must be > 0");
   if (u.has("steps")) { long k = 0; u.integer("steps", k, 1, 1L << 62); un.steps = k; }
-  u.number("q_over_p", un.q_over_p, -1, 1);
+  u.number("q_over_p", un.q_over_p, -2, 2);
   u.number("tau_over_sigma", un.tau_over_sigma, -100, 100);
   u.integer("check_every", un.check_every, 1, 1000000);
   if (const toml::node* eq = u.node("equilibrium")) {
@@ -351,6 +352,9 @@ Stage read_stage(const std::string& file, const toml::node& node, int index) {
     for (double x : out.snapshots)
       if (dir * x <= 0) o.fail(o.node("snapshots"), "snapshots", "entries must have the sign of the driven strain's rate");
     std::sort(out.snapshots.begin(), out.snapshots.end(), [dir](double a, double b) { return dir * a < dir * b; });
+    const auto& end = st.strain_limit(drv);
+    if (end && !out.snapshots.empty() && dir * out.snapshots.back() > dir * *end + 1e-12)
+      o.fail(o.node("snapshots"), "snapshots", "entries beyond the stage's end strain would never be written");
   }
   if (!out.peak_state.empty() && drv < 0)
     o.fail(o.node("peak_state"), "peak_state", "needs a component driven at a rate");

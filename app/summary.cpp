@@ -23,9 +23,9 @@ toml::array array_of(const std::vector<double>& v) {
   return a;
 }
 
-toml::table axis(const Axis& a) {
-  if (a.mode == Axis::Mode::Fixed) return toml::table{{"mode", "fixed"}};
-  return toml::table{{a.mode == Axis::Mode::Stress ? "stress" : "rate", a.value}};
+void put_axis(toml::table& t, const char* key, const Axis& a) {
+  if (a.mode == Axis::Mode::Fixed) t.insert(key, "fixed");
+  else t.insert(key, toml::table{{a.mode == Axis::Mode::Stress ? "stress" : "rate", a.value}});
 }
 
 }  // namespace
@@ -76,10 +76,12 @@ toml::table effective_scene(const Scene& sc) {
       stage.insert("kind", "cell");
       const char* bonds = st.bonds == protocol::Bonds::All ? "all" : st.bonds == protocol::Bonds::None ? "none" : "keep";
       for (auto&& [k, v] : toml::table{{"mu", st.mu}, {"zeta", st.zeta}, {"cohesion", st.cohesion},
-                                       {"rotation", st.rotation}, {"bonds", bonds}, {"xx", axis(st.xx)},
-                                       {"yy", axis(st.yy)}, {"xy", axis(st.xy)}, {"cell_mass", st.cell_mass},
+                                       {"rotation", st.rotation}, {"bonds", bonds}, {"cell_mass", st.cell_mass},
                                        {"cell_damping", st.cell_damping}, {"max_strain_rate", st.max_strain_rate}})
         stage.insert(k, v);
+      put_axis(stage, "xx", st.xx);
+      put_axis(stage, "yy", st.yy);
+      put_axis(stage, "xy", st.xy);
     }
     stages.push_back(std::move(stage));
   }

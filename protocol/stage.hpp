@@ -48,7 +48,7 @@ struct Until {
   double stress_tolerance = 1e-3;      // |sigma_k / sigma0 - target_k| of stress-controlled components
   double ke_ratio = 1e-5;              // kinetic / elastic energy
   double unbalanced = 1e-3;            // mean resultant / mean contact force
-  std::optional<double> q_over_p;      // (s11 - s22) / (s11 + s22) reaches this (from below or above)
+  std::optional<double> q_over_p;      // q / p = (s11 - s22) / ((s11 + s22) / 2) reaches this (>= if > 0, <= if < 0)
   std::optional<double> tau_over_sigma;  // s12 / s22 reaches this
   long check_every = 200;
 };
@@ -59,7 +59,7 @@ struct Output {
   double every = 0;       // a row every this much of the stage's strain, and one at the end
   std::vector<double> snapshots;  // states at these stage strains (sorted)
   std::string end_state;  // label of a state written at the stage end ("" for none)
-  std::string peak_state; // label of the state at the row of largest q (|s12| for shear)
+  std::string peak_state; // label of the state at the row of largest |q| (|s12| for shear)
 };
 
 struct Stage {

@@ -177,7 +177,7 @@ bool Protocol::measured_end(const Stage& st, Sink& sink) {
       if (reached(strain(sim_.cell.h, run_.loop.h_start, k), lim, lim < 0 ? -1 : 1)) return true;
     }
   const double s11 = s.xx / s0, s22 = s.yy / s0, s12 = 0.5 * (s.xy + s.yx) / s0;
-  if (u.q_over_p && reached((s11 - s22) / (s11 + s22), *u.q_over_p, *u.q_over_p < 0 ? -1 : 1)) return true;
+  if (u.q_over_p && reached(2 * (s11 - s22) / (s11 + s22), *u.q_over_p, *u.q_over_p < 0 ? -1 : 1)) return true;
   if (u.tau_over_sigma && reached(s12 / s22, *u.tau_over_sigma, *u.tau_over_sigma < 0 ? -1 : 1)) return true;
   if (!u.equilibrium) return false;
   double ds = 0;
@@ -198,7 +198,7 @@ void Protocol::record(const Stage& st, Sink& sink) {
   const Row& r = run_.rows.back();
   sink.row(r);
   if (!st.out.peak_state.empty()) {
-    const double v = st.driver() == 2 ? std::abs(r.s12) : r.q;
+    const double v = st.driver() == 2 ? std::abs(r.s12) : std::abs(r.q);
     if (v > run_.loop.peak) {
       run_.loop.peak = v;
       sink.state(st.out.peak_state);
