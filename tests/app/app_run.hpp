@@ -32,7 +32,8 @@ struct TempDir {
   }
 };
 
-// timeseries.csv: its data rows as text fields, and the columns by name.
+// timeseries.csv: its header (the first line) and data rows as text fields, and the
+// columns by name.
 struct Timeseries {
   std::vector<std::string> names;
   std::vector<std::vector<std::string>> rows;
@@ -45,13 +46,14 @@ struct Timeseries {
 inline Timeseries parse_timeseries(const std::string& text) {
   std::istringstream in(text);
   Timeseries t;
+  bool header = true;
   for (std::string line; std::getline(in, line);) {
-    if (line.empty() || line[0] == '#') continue;
     std::vector<std::string> fields;
     std::istringstream ls(line);
     for (std::string x; std::getline(ls, x, ',');) fields.push_back(x);
-    if (t.names.empty()) t.names = fields;
-    else t.rows.push_back(fields);
+    if (header) t.names = fields;
+    else if (!line.empty()) t.rows.push_back(fields);
+    header = false;
   }
   return t;
 }
@@ -64,15 +66,33 @@ inline std::string read_file(const fs::path& f) {
 }
 inline Timeseries read_timeseries(const fs::path& f) { return parse_timeseries(read_file(f)); }
 
+// The loading stage alone (after a settle stage, or from its iso state).
+inline std::string loading_stage(const std::string& strain = "0.01", const std::string& snapshots = "[0.005]") {
+  return "[[stage]]\nname = \"biaxial\"\nmu = 0.5\nzeta = 0.1\ncohesion = 1.0\nxx = { inertial = 1e-3 }\n"
+         "yy = { stress = 1 }\ncell_mass = 0.002\nuntil = { eps11 = " + strain + " }\n"
+         "output = { every = 1e-3, snapshots = " + snapshots + ", peak_state = \"peak\", end_state = \"final\" }\n";
+}
+
+// The stages of scenes/quick.toml (the former default protocol) with lighter criteria,
+// for a small scene: shaking, frictionless compression to sigma0, bonding and
+// re-equilibration with friction and cohesion (state iso, the strain reference), and
+// loading named "biaxial" (eps11 at I = 1e-3 to `strain`, sigma22 at sigma0; rows every
+// 0.1 %; states peak and final). `snapshots`: the loading's snapshots array.
+inline std::string small_stages(const std::string& strain = "0.01", const std::string& snapshots = "[0.005]") {
+  const std::string eq = "until = { equilibrium = { stress_tolerance = 1e-2, ke_ratio = 1e-3, unbalanced = 1e-2 }, time = 300 }\n";
+  return "[[stage]]\nname = \"shake\"\nkind = \"shake\"\nvelocity = 1.0\nuntil = { time = 2 }\noutput = { rows = 20 }\n"
+         "[[stage]]\nname = \"compress\"\nzeta = 0.1\nxx = { stress = 1 }\nyy = { stress = 1 }\ncell_mass = 1\n"
+         "cell_damping = 0.1\nmax_strain_rate = 1e-2\n" + eq + "output = { every_steps = 2000 }\n"
+         "[[stage]]\nname = \"settle\"\nmu = 0.5\nzeta = 0.1\ncohesion = 1.0\nbonds = \"all\"\nxx = { stress = 1 }\n"
+         "yy = { stress = 1 }\ncell_mass = 1\ncell_damping = 0.1\n" + eq +
+         "output = { every_steps = 2000, end_state = \"iso\" }\nset_reference = true\n" + loading_stage(strain, snapshots);
+}
 // A small scene through every stage (64 disks: shaking, compression, bonding, loading
-// to 1 % with friction and cohesion; a second or two). sample_keys: extra [sample] lines.
-inline std::string small_scene(const std::string& sample_keys = "", const std::string& sigma0 = "1") {
-  return "[sample]\nn = 64\nseed = 3\n" + sample_keys +
-         "[shake]\ntime = 2\n"
-         "[compress]\nsigma0 = " + sigma0 + "\nstress_tolerance = 1e-2\nke_ratio = 1e-3\nunbalanced = 1e-2\n"
-         "max_time = 300\n"
-         "[biaxial]\ninertial_number = 1e-3\nfinal_strain = 0.01\nsnapshots = [0.005]\noutput_strain = 1e-3\n"
-         "[output]\ncheckpoint_minutes = 0\n";
+// to 1 % with friction and cohesion; a second or two). units_keys: extra [units] lines
+// (mean_diameter, density); sigma0: [units] sigma0.
+inline std::string small_scene(const std::string& units_keys = "", const std::string& sigma0 = "1") {
+  return "[units]\nsigma0 = " + sigma0 + "\n" + units_keys + "[sample]\nn = 64\nseed = 3\n"
+         "[output]\ncheckpoint_minutes = 0\n" + small_stages();
 }
 
 #ifdef DEM_BIAXIAL_EXE

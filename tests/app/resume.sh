@@ -4,28 +4,59 @@
 # thread count), write a timeseries.csv and snapshots identical (byte for byte) to the
 # uninterrupted run's, as does the same run on one thread instead of two. The same holds
 # with the velocity Verlet integrator (a shorter loading from the Gear run's isotropic
-# state, killed during loading). A corrupted or truncated checkpoint is refused (exit 2) and leaves the
-# folder as it was.
+# state, killed during loading), and for a simple shear stage (xy driven at a rate, xx
+# fixed, sigma22 held) killed with SIGKILL mid-shear. A corrupted or truncated
+# checkpoint is refused (exit 2) and leaves the folder as it was.
 #   resume.sh DEM_BIAXIAL WORKDIR
 set -euo pipefail
 exe=$1 work=$2
 rm -rf "$work" && mkdir -p "$work" && cd "$work"
+# The stages of scenes/quick.toml on 400 disks, with lighter equilibrium criteria and a
+# short, fast loading.
 cat > scene.toml <<'TOML'
 [sample]
 n = 400
-[shake]
-time = 5
-[compress]
-stress_tolerance = 1e-2
-ke_ratio = 1e-4
-unbalanced = 1e-2
-[biaxial]
-inertial_number = 1e-3
-final_strain = 0.01
-output_strain = 1e-4
-snapshots = [0.004, 0.008]
 [output]
 checkpoint_steps = 100
+[[stage]]
+name = "shake"
+kind = "shake"
+velocity = 1.0
+until = { time = 5 }
+output = { rows = 20 }
+[[stage]]
+name = "compress"
+zeta = 0.1
+xx = { stress = 1 }
+yy = { stress = 1 }
+cell_mass = 1
+cell_damping = 0.1
+max_strain_rate = 1e-2
+until = { equilibrium = { stress_tolerance = 1e-2, ke_ratio = 1e-4, unbalanced = 1e-2 }, time = 5000 }
+output = { every_steps = 2000 }
+[[stage]]
+name = "settle"
+mu = 0.5
+zeta = 0.1
+cohesion = 1.0
+bonds = "all"
+xx = { stress = 1 }
+yy = { stress = 1 }
+cell_mass = 1
+cell_damping = 0.1
+until = { equilibrium = { stress_tolerance = 1e-2, ke_ratio = 1e-4, unbalanced = 1e-2 }, time = 5000 }
+output = { every_steps = 2000, end_state = "iso" }
+set_reference = true
+[[stage]]
+name = "biaxial"
+mu = 0.5
+zeta = 0.1
+cohesion = 1.0
+xx = { inertial = 1e-3 }
+yy = { stress = 1 }
+cell_mass = 0.002
+until = { eps11 = 0.01 }
+output = { every = 1e-4, snapshots = [0.004, 0.008], peak_state = "peak", end_state = "final" }
 TOML
 export OMP_WAIT_POLICY=passive OMP_PROC_BIND=false
 fail() { echo "FAIL: $*" >&2; exit 1; }
@@ -77,13 +108,29 @@ echo "stopped: $(tail -n 1 stopped.log)"
 same_results stopped
 
 # 2b. The velocity Verlet integrator, killed with SIGKILL during loading. To keep it
-# short it starts from the Gear run's isotropic state ([start] from_state: no shaking
-# or compression) and loads to half the strain, with checkpoints every 50 steps. Its
-# run differs from Gear's (so the integrator key took effect), and the resumed run
+# short it starts from the Gear run's isotropic state ([sample] placement = "state": no
+# shaking or compression) and loads to half the strain, with checkpoints every 50 steps.
+# Its run differs from Gear's (so the integrator key took effect), and the resumed run
 # repeats it byte for byte.
-sed -e 's/^final_strain = .*/final_strain = 0.005/' -e 's/^snapshots = .*/snapshots = [0.004]/' \
-    -e 's/^checkpoint_steps = .*/checkpoint_steps = 50/' scene.toml > verlet.toml
-printf '[numerics]\nintegrator = "verlet"\n[start]\nfrom_state = "full/state/iso"\n' >> verlet.toml
+cat > verlet.toml <<'TOML'
+[sample]
+placement = "state"
+state = "full/state/iso"
+[numerics]
+integrator = "verlet"
+[output]
+checkpoint_steps = 50
+[[stage]]
+name = "biaxial"
+mu = 0.5
+zeta = 0.1
+cohesion = 1.0
+xx = { inertial = 1e-3 }
+yy = { stress = 1 }
+cell_mass = 0.002
+until = { eps11 = 0.005 }
+output = { every = 1e-4, snapshots = [0.004], peak_state = "peak", end_state = "final" }
+TOML
 "$exe" verlet.toml -o verlet-full --threads 2 --no-figures 2> verlet-full.log
 grep -Eq '"integrator" *: *"verlet"' verlet-full/summary.json || fail "verlet: summary.json does not name the integrator"
 vtotal=$(rows verlet-full biaxial)
@@ -97,6 +144,57 @@ echo "verlet-killed: SIGKILL with $(rows verlet-killed biaxial) of $vtotal loadi
 "$exe" --resume verlet-killed --threads 2 --no-figures 2> verlet-resume.log || fail "verlet resume: $(tail -n 3 verlet-resume.log)"
 grep -q "resuming at step" verlet-resume.log || fail "verlet: no resume message"
 same_results verlet-killed verlet-full
+
+# 2c. Simple shear, killed with SIGKILL mid-shear: 100 disks shaken and compressed, then
+# h12 driven at gamma-dot = 1e-3 / t* with h11 fixed and sigma22 held at sigma0, to
+# gamma = 0.05 (a row every 0.005, checkpoints every 100 steps). The resumed run's
+# timeseries.csv and states equal the uninterrupted run's byte for byte.
+cat > shear.toml <<'TOML'
+[sample]
+n = 100
+seed = 5
+[output]
+checkpoint_steps = 100
+[[stage]]
+name = "shake"
+kind = "shake"
+until = { time = 5 }
+output = { rows = 10 }
+[[stage]]
+name = "compress"
+zeta = 0.1
+xx = { stress = 1 }
+yy = { stress = 1 }
+cell_damping = 0.1
+max_strain_rate = 1e-2
+until = { equilibrium = { stress_tolerance = 1e-2, ke_ratio = 1e-4, unbalanced = 1e-2 }, time = 1000 }
+output = { every_steps = 2000 }
+set_reference = true
+[[stage]]
+name = "shear"
+mu = 0.5
+zeta = 0.1
+xx = "fixed"
+yy = { stress = 1 }
+xy = { rate = 1e-3 }
+cell_damping = 0.1
+until = { gamma = 0.05 }
+output = { every = 0.005, snapshots = [0.025], peak_state = "peak", end_state = "final" }
+TOML
+"$exe" shear.toml -o shear-full --threads 2 --no-figures 2> shear-full.log
+stotal=$(rows shear-full shear)
+[ "$stotal" -ge 10 ] || fail "shear: only $stotal shear rows"
+# The stage really sheared: its last row's gamma (a column found by name) reached 0.05.
+awk -F, 'NR == 1 { for (k = 1; k <= NF; ++k) if ($k == "gamma") c = k; next }
+         $1 == "shear" { g = $c } END { exit !(c && g >= 0.05 - 1e-9) }' shear-full/timeseries.csv \
+  || fail "shear: the last shear row does not reach gamma = 0.05"
+start_and_wait shear-killed shear 4 shear.toml
+kill -KILL "$pid"; wait "$pid" 2>/dev/null || true
+[ ! -f shear-killed/summary.json ] || fail "shear: the run had finished before SIGKILL"
+echo "shear-killed: SIGKILL with $(rows shear-killed shear) of $stotal shear rows written"
+"$exe" --resume shear-killed --threads 2 --no-figures 2> shear-resume.log || fail "shear resume: $(tail -n 3 shear-resume.log)"
+grep -q "resuming at step" shear-resume.log || fail "shear: no resume message"
+same_results shear-killed shear-full
 
 # 3. Damaged checkpoints are refused and change nothing.
 cp killed/checkpoint.bin good.bin

@@ -322,10 +322,10 @@ TEST(Checkpoint, BadDensityRefusedByName) {
   }
 }
 
-// A snapshot (state/<label>/, the [start] from_state input) read back by app::read_state
-// gives every field it carries exactly (17 significant digits round-trip a double), and
-// the tangential spring and bond of every contact (pairs with delta >= 0 at the written
-// positions) by global ids.
+// A snapshot (state/<label>/, the input of [sample] placement = "state") read back by
+// app::read_state gives every field it carries exactly (17 significant digits round-trip
+// a double), and the tangential spring and bond of every contact (pairs with delta >= 0
+// at the written positions) by global ids.
 TEST(State, WriteThenReadGivesEveryFieldBack) {
   const Simulation a = nondefault_state(Integrator::Gear);
   const app::RunFrame fa = nondefault_frame(a);

@@ -12,6 +12,9 @@ using apptest::TempDir;
 
 namespace {
 
+// A stage that surely ends, for scenes whose other sections are under test.
+const std::string kStage = "[[stage]]\nname = \"load\"\nxx = { rate = 1e-3 }\nuntil = { eps11 = 0.01 }\n";
+
 // Loads `text` as a scene and returns the error message ("" if it loaded).
 std::string error_of(const std::string& text, std::string* file = nullptr) {
   TempDir d;
@@ -34,32 +37,155 @@ void expect_error(const std::string& text, int line, const std::string& key, con
   EXPECT_NE(msg.find(why), std::string::npos) << msg;
 }
 
+// A refused scene: the message is exactly `file:line: key: why` (`why` its beginning),
+// and the app exits with status 2, prints the message and writes nothing: an output
+// folder that does not exist is not created, an empty one stays empty.
+void expect_refused(const std::string& text, int line, const std::string& key, const std::string& why) {
+  TempDir d;
+  const std::string f = d.write("s.toml", text);
+  std::string msg;
+  try {
+    app::load_scene(f);
+  } catch (const app::SceneError& e) {
+    msg = e.what();
+  }
+  const std::string want = f + ":" + std::to_string(line) + ": " + key + ": " + why;
+  EXPECT_EQ(msg.substr(0, want.size()), want) << "scene:\n" << text;
+#ifdef DEM_BIAXIAL_EXE
+  const auto absent = d.path / "out", empty = d.path / "empty";
+  fs::create_directories(empty);
+  for (const auto& out : {absent, empty}) {
+    int rc = -1;
+    const std::string log = apptest::app_output(f + " -o " + out.string() + " --no-figures", &rc);
+    EXPECT_EQ(rc, 2) << log;
+    EXPECT_NE(log.find(want), std::string::npos) << log;
+  }
+  EXPECT_FALSE(fs::exists(absent));
+  EXPECT_TRUE(fs::is_empty(empty));
+#endif
+}
+
 }  // namespace
 
 TEST(Scene, DefaultsAndValuesLoad) {
   TempDir d;
-  const auto f = d.write("ok.toml", "[sample]\nn = 400\nr_ratio = 2\n[biaxial]\ninertial_number = 1e-3\nsnapshots = [0.01, 0.02]\n");
+  const auto f = d.write("ok.toml", "[sample]\nn = 400\nr_ratio = 2\n[[stage]]\nname = \"biaxial\"\n"
+                                    "xx = { inertial = 1e-3 }\nyy = { stress = 1 }\nuntil = { eps11 = 0.02 }\n"
+                                    "output = { every = 1e-3, snapshots = [0.02, 0.01] }\n");
   const app::Scene s = app::load_scene(f);
-  EXPECT_EQ(s.n, 400);
-  EXPECT_DOUBLE_EQ(s.r_ratio, 2.0);
-  EXPECT_DOUBLE_EQ(s.inertial_number, 1e-3);
-  ASSERT_EQ(s.snapshots.size(), 2u);
+  EXPECT_EQ(s.sample.n, 400);
+  EXPECT_DOUBLE_EQ(s.sample.sizes.r_ratio, 2.0);
+  ASSERT_EQ(s.stages.size(), 1u);
+  const protocol::Stage& st = s.stages[0];
+  EXPECT_EQ(st.name, "biaxial");
+  EXPECT_EQ(st.xx.mode, protocol::Axis::Mode::Rate);
+  EXPECT_DOUBLE_EQ(st.xx.value, 1e-3);
+  EXPECT_EQ(st.yy.mode, protocol::Axis::Mode::Stress);
+  EXPECT_DOUBLE_EQ(st.yy.value, 1.0);
+  EXPECT_EQ(st.xy.mode, protocol::Axis::Mode::Fixed);  // default
+  EXPECT_EQ(st.driver(), 0);
+  ASSERT_TRUE(st.until.eps11.has_value());
+  EXPECT_DOUBLE_EQ(*st.until.eps11, 0.02);
+  ASSERT_EQ(st.out.snapshots.size(), 2u);
+  EXPECT_DOUBLE_EQ(st.out.snapshots[0], 0.01);  // sorted along the loading
   EXPECT_DOUBLE_EQ(s.kappa, 1000.0);  // default
+  EXPECT_DOUBLE_EQ(s.units.sigma0, 1.0);  // default
 }
 
-TEST(Scene, UnknownKey) { expect_error("[sample]\nn = 400\nradius = 3\n", 3, "[sample] radius", "unknown key"); }
-TEST(Scene, UnknownSection) { expect_error("\n[walls]\nk = 1\n", 2, "walls", "unknown"); }
-TEST(Scene, WrongType) { expect_error("[contact]\nkappa = \"stiff\"\n", 2, "[contact] kappa", "expected a number"); }
-TEST(Scene, IntegerExpected) { expect_error("[sample]\nn = 2.5\n", 2, "[sample] n", "expected an integer"); }
-TEST(Scene, NegativeStiffness) { expect_error("[contact]\n\nkappa = -5\n", 3, "[contact] kappa", "must be in"); }
-TEST(Scene, RadiusRatioBelowOne) { expect_error("[sample]\nr_ratio = 0.5\n", 2, "[sample] r_ratio", "must be in"); }
+TEST(Scene, UnknownKey) { expect_error("[sample]\nn = 400\nradius = 3\n" + kStage, 3, "[sample] radius", "unknown key"); }
+TEST(Scene, UnknownSection) { expect_error("\n[walls]\nk = 1\n" + kStage, 2, "walls", "unknown"); }
+TEST(Scene, WrongType) { expect_error("[contact]\nkappa = \"stiff\"\n" + kStage, 2, "[contact] kappa", "expected a number"); }
+TEST(Scene, IntegerExpected) { expect_error("[sample]\nn = 2.5\n" + kStage, 2, "[sample] n", "expected an integer"); }
+TEST(Scene, NegativeStiffness) { expect_error("[contact]\n\nkappa = -5\n" + kStage, 3, "[contact] kappa", "must be in"); }
+TEST(Scene, RadiusRatioBelowOne) { expect_error("[sample]\nr_ratio = 0.5\n" + kStage, 2, "[sample] r_ratio", "must be in"); }
+// A loading rate that can never reach its strain: zero (the component does not move),
+// of the wrong sign, or beyond the range of rates.
 TEST(Scene, InertialNumberNotPositive) {
-  expect_error("[biaxial]\ninertial_number = 0\n", 2, "[biaxial] inertial_number", "must be in (0");
-  expect_error("[biaxial]\ninertial_number = -1e-4\n", 2, "[biaxial] inertial_number", "must be in (0");
+  expect_error("[[stage]]\nname = \"load\"\nxx = { inertial = 0 }\nuntil = { eps11 = 0.01 }\n", 4,
+               "[stage load] until.eps11", "the component xx does not move in this stage");
+  expect_error("[[stage]]\nname = \"load\"\nxx = { inertial = -1e-4 }\nuntil = { eps11 = 0.01 }\n", 4,
+               "[stage load] until.eps11", "the rate has the wrong sign");
+  expect_error("[[stage]]\nname = \"load\"\nxx = { inertial = 2 }\nuntil = { eps11 = 0.01 }\n", 3,
+               "[stage load] xx.inertial", "must be in [-1, 1], got 2");
 }
-TEST(Scene, BadChoice) { expect_error("[numerics]\nintegrator = \"euler\"\n", 2, "[numerics] integrator", "must be one of"); }
-TEST(Scene, BadArrayEntry) { expect_error("[biaxial]\nsnapshots = [0.01, \"x\"]\n", 2, "[biaxial] snapshots", "expected numbers"); }
+TEST(Scene, BadChoice) { expect_error("[numerics]\nintegrator = \"euler\"\n" + kStage, 2, "[numerics] integrator", "must be one of"); }
+TEST(Scene, BadArrayEntry) {
+  expect_error("[[stage]]\nname = \"load\"\nxx = { rate = 1e-3 }\nuntil = { eps11 = 0.02 }\n"
+               "output = { snapshots = [0.01, \"x\"] }\n", 5, "[stage load] output.snapshots", "expected numbers");
+}
 TEST(Scene, SyntaxError) { expect_error("[sample]\nn = = 3\n", 2, "syntax error", ""); }
+TEST(Scene, NoStageRefused) {
+  std::string file;
+  const std::string msg = error_of("[sample]\nn = 400\n", &file);
+  EXPECT_EQ(msg.rfind(file + ": [[stage]]: a scene needs at least one [[stage]]", 0), 0u) << msg;
+}
+
+// Bad stages: each refused with file:line: key: why, exit status 2 and nothing written.
+TEST(Stage, StressAndRateOnOneComponent) {
+  expect_refused("[[stage]]\nname = \"load\"\nxx = { stress = 1, rate = 1e-3 }\nuntil = { time = 1 }\n", 3,
+                 "[stage load] xx", "one control per component: a stress or a strain rate, not both");
+}
+TEST(Stage, WithoutTermination) {
+  const std::string hold = "[[stage]]\nname = \"hold\"\nxx = { stress = 1 }\nyy = { stress = 1 }\n";
+  const std::string why = "no condition that surely ends the stage: give time or steps, or a strain of the component "
+                          "driven at a rate (none is driven); equilibrium, stress ratios and strains of "
+                          "stress-controlled components may never be met";
+  expect_refused(hold, 1, "[stage hold] until", why);
+  expect_refused(hold + "until = { equilibrium = true }\n", 5, "[stage hold] until", why);
+  expect_refused(hold + "until = { equilibrium = { ke_ratio = 1e-5 } }\n", 5, "[stage hold] until", why);
+  // A strain of a stress-controlled component is measured, and may never come either.
+  expect_refused(hold + "until = { eps11 = 0.01 }\n", 1, "[stage hold] until", why);
+}
+TEST(Stage, UnknownKind) {
+  expect_refused("[sample]\nn = 400\n[[stage]]\nkind = \"press\"\nuntil = { time = 1 }\n", 4, "[[stage]] 1 kind",
+                 "must be one of cell, shake, got \"press\"");
+}
+TEST(Stage, UnknownKey) {
+  expect_refused("[[stage]]\nname = \"load\"\nxx = { rate = 1e-3 }\ndampnig = 0.1\nuntil = { eps11 = 0.01 }\n", 4,
+                 "[stage load] dampnig", "unknown key");
+  expect_refused("[[stage]]\nname = \"load\"\nxx = { rate = 1e-3 }\nvelocity = 1\nuntil = { eps11 = 0.01 }\n", 4,
+                 "[stage load] velocity", "only for kind = \"shake\"");
+  expect_refused("[[stage]]\nname = \"shake\"\nkind = \"shake\"\nmu = 0.5\nuntil = { time = 1 }\n", 4,
+                 "[stage shake] mu", "unknown key");
+}
+TEST(Stage, RateOfTheWrongSignForItsStrain) {
+  expect_refused("[[stage]]\nname = \"load\"\nxx = { rate = 1e-3 }\nuntil = { eps11 = -0.01 }\n", 4,
+                 "[stage load] until.eps11", "the rate has the wrong sign for this strain: it can never be reached");
+  expect_refused("[[stage]]\nname = \"shear\"\nxy = { rate = -1e-3 }\nuntil = { gamma = 0.05 }\n", 4,
+                 "[stage shear] until.gamma", "the rate has the wrong sign for this strain: it can never be reached");
+}
+TEST(Stage, StrainTerminationOnAFixedComponent) {
+  expect_refused("[[stage]]\nname = \"shear\"\nxx = \"fixed\"\nyy = { stress = 1 }\nxy = { rate = 1e-3 }\n"
+                 "until = { eps11 = 0.01, gamma = 0.05 }\n", 6, "[stage shear] until.eps11",
+                 "the component xx does not move in this stage: its strain stays 0");
+}
+// The former fixed-protocol sections and keys, refused with where they went.
+TEST(Stage, OldFormatRefused) {
+  const std::string why = "the fixed protocol sections ([shake], [compress], [biaxial], [start]) are replaced by a list "
+                          "of [[stage]] tables: scenes/quick.toml is the former default protocol written as stages";
+  expect_refused("[sample]\nn = 400\n[biaxial]\ninertial_number = 1e-3\nfinal_strain = 0.01\n", 3, "[biaxial]", why);
+  expect_refused("[compress]\nsigma0 = 2\n" + kStage, 1, "[compress]", why);
+  expect_refused("[start]\nfrom_state = \"run/state/iso\"\n" + kStage, 1, "[start]", why);
+  expect_refused("[sample]\nn = 400\nmean_diameter = 2\n" + kStage, 3, "[sample] mean_diameter",
+                 "moved to [units] mean_diameter");
+  expect_refused("[sample]\ndensity = 2\n" + kStage, 2, "[sample] density", "moved to [units] density");
+  expect_refused("[contact]\nzeta = 0.1\n" + kStage, 2, "[contact] zeta", "is a stage's: set zeta in each [[stage]]");
+}
+TEST(Stage, DuplicatedName) {
+  expect_refused(kStage + kStage, 5, "[stage load] name", "\"load\" is also the name of the stage at line 1");
+}
+TEST(Stage, TwoStagesWriteOneStateLabel) {
+  const std::string a = "[[stage]]\nname = \"a\"\nxx = { rate = 1e-3 }\nuntil = { eps11 = 0.01 }\n";
+  const std::string b = "[[stage]]\nname = \"b\"\nxx = { rate = 1e-3 }\nuntil = { eps11 = 0.02 }\n";
+  expect_refused(a + "output = { end_state = \"iso\" }\n" + b + "output = { every = 1e-3, peak_state = \"iso\" }\n", 6,
+                 "[stage b] output", "state \"iso\" is also written by the stage at line 1");
+  // A snapshot's label (eps01.00) against another stage's end state.
+  expect_refused(a + "output = { end_state = \"eps01.00\" }\n" + b + "output = { every = 1e-3, snapshots = [0.01] }\n",
+                 6, "[stage b] output", "state \"eps01.00\" is also written by the stage at line 1");
+  // The label the app writes on a blow-up.
+  expect_refused(a + "output = { end_state = \"blowup\" }\n", 1, "[stage a] output",
+                 "state \"blowup\" is also written on a blow-up");
+}
 
 TEST(Scene, MissingFile) {
   try {
@@ -77,7 +203,7 @@ using apptest::run_app;
 
 TEST(App, BadSceneWritesNothing) {
   TempDir d;
-  const auto f = d.write("bad.toml", "[contact]\nkappa = -1\n");
+  const auto f = d.write("bad.toml", "[contact]\nkappa = -1\n" + kStage);
   const auto out = d.path / "out";
   EXPECT_EQ(run_app(f + " -o " + out.string()), 2);
   EXPECT_FALSE(fs::exists(out));
@@ -92,7 +218,7 @@ TEST(App, MissingSceneFails) {
 
 TEST(App, TooSmallCellRefused) {
   TempDir d;
-  const auto f = d.write("small.toml", "[sample]\nn = 4\n");
+  const auto f = d.write("small.toml", "[sample]\nn = 4\n" + kStage);
   const auto out = d.path / "out";
   EXPECT_NE(run_app(f + " -o " + out.string()), 0);
   EXPECT_FALSE(fs::exists(out));
@@ -100,7 +226,7 @@ TEST(App, TooSmallCellRefused) {
 
 TEST(App, UnwritableOutputFails) {
   TempDir d;
-  const auto f = d.write("ok.toml", "[sample]\nn = 100\n[shake]\ntime = 0.1\n");
+  const auto f = d.write("ok.toml", "[sample]\nn = 100\n[[stage]]\nkind = \"shake\"\nuntil = { time = 0.1 }\n");
   const auto blocker = d.write("file", "x");  // a regular file cannot hold an output folder
   EXPECT_NE(run_app(f + " -o " + blocker + "/out"), 0);
   EXPECT_TRUE(fs::is_regular_file(blocker));
@@ -111,10 +237,19 @@ TEST(App, UnwritableOutputFails) {
 // and in dense packings, see docs/stability.md). The app must stop with a message that
 // names the cause and the step, after writing state/blowup, and write no summary.
 namespace {
+// The first two stages of scenes/quick.toml: shaking (undamped), then compression
+// (damped) until equilibrium or a time of 5000.
+const std::string kShakeCompress =
+    "[[stage]]\nname = \"shake\"\nkind = \"shake\"\nvelocity = 1.0\nuntil = { time = 20 }\noutput = { rows = 20 }\n"
+    "[[stage]]\nname = \"compress\"\nzeta = 0.1\nxx = { stress = 1 }\nyy = { stress = 1 }\ncell_mass = 1\n"
+    "cell_damping = 0.1\nmax_strain_rate = 1e-2\n"
+    "until = { equilibrium = { stress_tolerance = 1e-3, ke_ratio = 1e-5, unbalanced = 1e-3 }, time = 5000 }\n"
+    "output = { every_steps = 2000 }\n";
+
 void expect_blowup_stop(const std::string& integrator) {
   TempDir d;
   const auto f = d.write("unstable.toml", "[sample]\nn = 400\n[numerics]\nintegrator = \"" + integrator +
-                                              "\"\ndt_fraction = 1.0\ncheck_stability = false\n");
+                                              "\"\ndt_fraction = 1.0\ncheck_stability = false\n" + kShakeCompress);
   const auto out = d.path / "out";
   int rc = 0;
   const std::string text = app_output(f + " -o " + out.string() + " --no-figures", &rc);
@@ -138,7 +273,7 @@ TEST(App, TimeStepBeyondSingleContactLimitRefused) {
   for (const char* integrator : {"gear", "verlet"}) {
     TempDir d;
     const auto f = d.write("unstable.toml", std::string("[sample]\nn = 400\n[numerics]\nintegrator = \"") +
-                                                integrator + "\"\ndt_fraction = 1.0\n");
+                                                integrator + "\"\ndt_fraction = 1.0\n" + kShakeCompress);
     const auto out = d.path / "out";
     int rc = 0;
     const std::string text = app_output(f + " -o " + out.string() + " --no-figures", &rc);
@@ -149,17 +284,21 @@ TEST(App, TimeStepBeyondSingleContactLimitRefused) {
   }
 }
 
-// Gear at dt_fraction 0.15 with damping: stable for one contact (0.43 of its limit) but
-// beyond the measured limit of dense packings: the run goes ahead with a warning.
+// Gear at dt_fraction 0.15 with damping (the compression's zeta = 0.1): stable for one
+// contact (0.43 of its limit) but beyond the measured limit of dense packings: the run
+// goes ahead with a warning.
 TEST(App, TimeStepNearPackingLimitWarns) {
   TempDir d;
-  const auto f = d.write("near.toml", "[sample]\nn = 30\n[numerics]\ndt_fraction = 0.15\n[shake]\ntime = 0.5\n"
-                                      "[compress]\nmax_time = 1\n[biaxial]\nenabled = false\n");
+  const auto f = d.write("near.toml", "[sample]\nn = 30\n[numerics]\ndt_fraction = 0.15\n"
+                                      "[[stage]]\nkind = \"shake\"\nuntil = { time = 0.5 }\n"
+                                      "[[stage]]\nname = \"compress\"\nzeta = 0.1\nxx = { stress = 1 }\n"
+                                      "yy = { stress = 1 }\ncell_damping = 0.1\nmax_strain_rate = 1e-2\n"
+                                      "until = { equilibrium = true, time = 1 }\n");
   int rc = -1;
   const std::string text = app_output(f + " -o " + (d.path / "out").string() + " --no-figures", &rc);
   EXPECT_EQ(rc, 0) << text;
   EXPECT_NE(text.find("warning: [numerics] dt_fraction = 0.15 is 0.43 of the gear scheme's stability limit for a "
-                      "single contact's normal (damped) mode"), std::string::npos) << text;
+                      "single contact's normal (zeta 0.1) mode"), std::string::npos) << text;
 }
 
 TEST(App, HelpListsOptions) {

@@ -78,8 +78,9 @@ TEST(Units, AxialRateIsTheInertialNumberOverTheTimeUnit) {
 
 namespace {
 
-// A [start] from_state scene is in the state's units: a density or mean diameter other
-// than the state's is refused before anything is written (exit 2, file:line: key).
+// A scene that starts from a state ([sample] placement = "state") is in the state's
+// units: a [units] density or mean diameter other than the state's is refused before
+// anything is written (exit 2, file:line: key).
 TEST(Units, FromStateInOtherUnitsRefused) {
   TempDir d;
   const std::string f = d.write("s.toml", apptest::small_scene());
@@ -87,16 +88,17 @@ TEST(Units, FromStateInOtherUnitsRefused) {
   apptest::app_output(f + " -o " + (d.path / "run").string() + " --no-figures", &rc);
   ASSERT_EQ(rc, 0);
   const std::string state = (d.path / "run" / "state" / "iso").string();
+  const std::string start = "[sample]\nplacement = \"state\"\nstate = \"" + state + "\"\n";
   for (const std::string key : {"density = 2", "mean_diameter = 2"}) {
-    const std::string g = d.write("from.toml", "[sample]\n" + key + "\n[start]\nfrom_state = \"" + state + "\"\n");
+    const std::string g = d.write("from.toml", "[units]\n" + key + "\n" + start + apptest::loading_stage("0.002", "[]"));
     const std::string log = apptest::app_output(g + " -o " + (d.path / "out").string() + " --no-figures", &rc);
     EXPECT_EQ(rc, 2) << log;
-    EXPECT_NE(log.find(g + ":2: [sample] " + key.substr(0, key.find(' '))), std::string::npos) << log;
+    EXPECT_NE(log.find(g + ":2: [units] " + key.substr(0, key.find(' '))), std::string::npos) << log;
     EXPECT_FALSE(apptest::fs::exists(d.path / "out")) << key;
   }
   // In the state's units it loads (and runs to the end of loading).
-  const std::string g = d.write("same.toml", "[start]\nfrom_state = \"" + state + "\"\n[biaxial]\nfinal_strain = 0.002\n"
-                                             "inertial_number = 1e-3\n[output]\ncheckpoint_minutes = 0\n");
+  const std::string g = d.write("same.toml", start + "[output]\ncheckpoint_minutes = 0\n" +
+                                             apptest::loading_stage("0.002", "[]"));
   const std::string log = apptest::app_output(g + " -o " + (d.path / "same").string() + " --no-figures", &rc);
   EXPECT_EQ(rc, 0) << log;
 }
