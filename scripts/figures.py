@@ -48,6 +48,8 @@ def read_csv(path):
 
 
 def read_timeseries(path):
+    """timeseries.csv by column: its first line is the header (a run folder of an older
+    build may start with '#' comment lines, skipped); `stage` as strings, the rest floats."""
     with open(path) as f:
         lines = [l for l in f if not l.startswith("#")]
     header = lines[0].strip().split(",")
@@ -336,12 +338,23 @@ def load_summary(run):
         return {}
 
 
-def fig6_left(run, marks, save):
+def loading_stage(ts, states):
+    """The stage whose rows fig. 6 draws: the one the final state (else the latest state
+    after iso) was written in (meta.toml `stage`), else a stage named biaxial, else the
+    timeseries' last stage."""
+    have = set(ts["stage"])
+    cands = [s.meta.get("stage") for s in states if s.label == "final"]
+    cands += [s.meta.get("stage") for s in reversed(states) if s.label != "iso"]
+    cands += ["biaxial"] + ([ts["stage"][-1]] if len(ts["stage"]) else [])
+    return next((c for c in cands if c in have), None)
+
+
+def fig6_left(run, marks, save, states=()):
     path = os.path.join(run, "timeseries.csv")
     if not os.path.exists(path):
         return
     ts = read_timeseries(path)
-    b = ts["stage"] == "biaxial"
+    b = ts["stage"] == loading_stage(ts, states)
     if not np.any(b):
         return
     e11, q, ev = 100 * ts["eps11"][b], ts["q_over_s0"][b], 100 * ts["epsv"][b]
@@ -558,7 +571,7 @@ def main(argv=None):
     save = Saver(out, (["pdf"] if a.pdf else []) + (["svg"] if a.svg else []))
     states = states_of(run)
     marks = marked(states)
-    fig6_left(run, marks, save)
+    fig6_left(run, marks, save, states)
     if not states:
         print(f"figures: {run}: no state/ snapshots", file=sys.stderr)
         return 1

@@ -4,7 +4,8 @@ the reproduction targets. Usage: paper_table.py RUN_DIR/summary.json"""
 import json
 import sys
 
-# quantity, path in summary.json, paper value, allowed deviation (None: no target)
+# quantity, path in summary.json (or a tuple of paths: the first present), paper value,
+# allowed deviation (None: no target)
 ROWS = [
     ("void ratio after isotropic compression", ("iso", "e"), 0.20, 0.01),
     ("coordination after isotropic compression", ("iso", "z"), 4.2, 0.15),
@@ -16,12 +17,18 @@ ROWS = [
     ("coordination at eps11 = 8 %", ("final", "z"), 3.5, 0.25),
     ("band angle to the horizontal (deg)", ("bands", "angle_deg"), 40, None),
     ("band width (<d>)", ("bands", "width_d"), None, None),
-    ("lateral stress error during loading, max abs(s22 - 1)", ("control", "lateral_stress_error_max"), None, 0.01),
+    # The loading stage's own value (stages.biaxial.control.s22_error_max); the run's
+    # control.stress_error_max (every stress-controlled component of every stage driven at a
+    # rate) is the same number when the loading is the only such stage, as in the paper scene.
+    ("lateral stress error during loading, max abs(s22 - 1)",
+     (("stages", "biaxial", "control", "s22_error_max"), ("control", "stress_error_max")), None, 0.01),
 ]
 PERCENT = {("peak", "eps11"), ("residual", "onset_eps11")}
 
 
 def get(s, path):
+    if isinstance(path[0], tuple):
+        return next((v for v in (get(s, p) for p in path) if v is not None), None)
     for k in path:
         if not isinstance(s, dict) or k not in s:
             return None

@@ -6,7 +6,8 @@ Run it with `bash perf/accuracy/run.sh` (builds the apps if needed, then this sc
 1. Prepares the quick scene's sample once (scenes/quick.toml as it is: 2,500 disks,
    seed 1, shaking, compression, cohesive re-equilibration, loading at I = 1e-3 to 4 %).
    Its `state/iso` is the one isotropic sample every loading-stage run starts from
-   (`[start] from_state`), so that dt, integrator, precision, skin, I and zeta are
+   (`[sample] placement = "state"`, the scene's loading stage alone), so that dt,
+   integrator, precision, skin, I and zeta are
    compared on an identical sample. The run itself is also the n = 2,500, seed 1 point
    of the sample-size series.
 2. Writes one derived scene per grid point into build/accuracy/runs/<name>/scene.toml and
@@ -115,6 +116,8 @@ def load_name(p):
 
 
 def toml_value(v):
+    if isinstance(v, dict):  # an inline table (a stage's xx, until, output)
+        return "{ " + ", ".join(f"{k} = {toml_value(x)}" for k, x in v.items()) + " }" if v else "{}"
     if isinstance(v, bool):
         return "true" if v else "false"
     if isinstance(v, str):
@@ -131,8 +134,14 @@ def toml_value(v):
 def toml_dump(d):
     out = ["# Written by perf/accuracy/study.py from scenes/quick.toml; keys: docs/scene.md"]
     for sec, tab in d.items():
+        if sec == "stage":
+            continue
         out.append(f"\n[{sec}]")
         for k, v in tab.items():
+            out.append(f"{k} = {toml_value(v)}")
+    for st in d.get("stage", []):  # in order, after the sections
+        out.append("\n[[stage]]")
+        for k, v in st.items():
             out.append(f"{k} = {toml_value(v)}")
     return "\n".join(out) + "\n"
 
@@ -150,18 +159,34 @@ def base_scene():
         return tomllib.load(f)
 
 
+LOADING = "biaxial"  # the name of the scenes' loading stage (and of its timeseries rows)
+
+
+def loading(sc):
+    """The loading stage of a scene dict: eps11 at the rate xx = { inertial = I }, sigma22 held,
+    until eps11 = until.eps11; a row every output.every of eps11, states at output.snapshots."""
+    return next(st for st in sc["stage"] if st.get("name") == LOADING)
+
+
+def inertial_number(sc, default=float("nan")):
+    st = next((st for st in sc.get("stage", []) if st.get("name") == LOADING), None)
+    return st["xx"].get("inertial", default) if st and isinstance(st.get("xx"), dict) else default
+
+
 def load_run(p, iso_dir):
     sc = base_scene()
-    sc["contact"]["zeta"] = float(p["zeta"])
+    # The loading stage alone, from the iso state (its disks, its strain reference).
+    bx = loading(sc)
+    sc["stage"] = [bx]
+    sc["sample"] = dict(placement="state", state=str(iso_dir))
+    bx["zeta"] = float(p["zeta"])
     # check_stability = false: the grid goes past the limits on purpose (the app would refuse
     # a step beyond a single contact's limit).
     sc["numerics"] = dict(integrator=p["integrator"], dt_fraction=float(p["dt"]), skin=float(p["skin"]),
                           sort_every=int(p["sort"]), check_stability=False)
-    bx = sc["biaxial"]
-    bx["inertial_number"] = float(p["I"])
-    bx["snapshots"] = []
-    bx["output_strain"] = OUTPUT_STRAIN
-    sc["start"] = dict(from_state=str(iso_dir))
+    bx["xx"] = dict(inertial=float(p["I"]))
+    bx["output"]["snapshots"] = []
+    bx["output"]["every"] = OUTPUT_STRAIN
     sc["output"] = dict(progress_seconds=60.0)
     return Run(load_name(p), sc, "openmp" if p["real"] == "double" else "float", 2500, "load", params=p)
 
@@ -171,8 +196,8 @@ def size_run(n, seed, prep=False):
     sc["sample"]["n"] = n
     sc["sample"]["seed"] = seed
     if not prep:
-        sc["biaxial"]["snapshots"] = []
-    sc["biaxial"]["output_strain"] = OUTPUT_STRAIN
+        loading(sc)["output"]["snapshots"] = []
+    loading(sc)["output"]["every"] = OUTPUT_STRAIN
     sc["output"] = dict(progress_seconds=60.0)
     return Run(f"size-n{n}-seed{seed}", sc, "openmp", n, "size", seed=seed)
 
@@ -191,7 +216,7 @@ def full_run(name, numerics, I, seeds=(1, 2)):
     for seed in seeds:
         r = size_run(2500, seed)
         r.scene["numerics"] = dict(numerics)
-        r.scene["biaxial"]["inertial_number"] = I
+        loading(r.scene)["xx"] = dict(inertial=float(I))
         r.name = f"{name}-n2500-seed{seed}"
         out.append(r)
     return out
@@ -303,7 +328,7 @@ def read_result(run):
                 header = line.strip().split(",")
                 continue
             v = line.strip().split(",")
-            if v[0] == "biaxial":
+            if v[0] == LOADING:
                 rows.append([float(x) for x in v[1:]])
     cols = {h: k for k, h in enumerate(header[1:])}
     a = np.array(rows)
@@ -316,8 +341,10 @@ def read_result(run):
                 ps_load=load_steps * s["particles"], ps_total=int(s["steps"]) * s["particles"],
                 wall=s["wall_seconds"], load=(meta.get("load_start", float("nan")), meta.get("load_end", float("nan"))),
                 peak_q=s["peak"]["q_over_s0"], peak_eps=s["peak"]["eps11"], final_e=s["final"]["e"],
-                final_z=s["final"]["z"], iso_e=s["iso"]["e"], iso_z=s["iso"]["z"],
-                ctrl=s.get("control", {}).get("lateral_stress_error_max", float("nan")),
+                # iso: the settle stage's end state (none in a run from the iso state)
+                final_z=s["final"]["z"], iso_e=s.get("iso", {}).get("e", float("nan")),
+                iso_z=s.get("iso", {}).get("z", float("nan")),
+                ctrl=s.get("stages", {}).get(LOADING, {}).get("control", {}).get("s22_error_max", float("nan")),
                 residual=s["residual"]["q_over_s0"])
 
 
@@ -383,7 +410,7 @@ def main():
 
     prep = size_run(2500, 1, prep=True)
     prep.scene = base_scene()          # scenes/quick.toml unchanged, apart from the curve resolution
-    prep.scene["biaxial"]["output_strain"] = OUTPUT_STRAIN
+    loading(prep.scene)["output"]["every"] = OUTPUT_STRAIN
     prep.scene["output"] = dict(progress_seconds=60.0)
     prep.dir = work / "runs" / prep.name
     iso_dir = prep.dir / "out" / "state" / "iso"
@@ -455,8 +482,8 @@ def timing_runs(iso_dir, work):
     for k in range(TIMING_REPS):
         for p in TIMING:
             r = load_run(p, iso_dir)
-            r.scene["biaxial"]["final_strain"] = TIMING_STRAIN
-            r.scene["biaxial"]["output_strain"] = 5e-4
+            loading(r.scene)["until"]["eps11"] = TIMING_STRAIN
+            loading(r.scene)["output"]["every"] = 5e-4
             r.name = f"{r.name}-rep{k}"
             r.dir = work / "timing" / r.name
             r.params = p
@@ -476,7 +503,7 @@ def timing_table(w, work):
             first = None
             with open(r.dir / "out" / "timeseries.csv") as fh:
                 for line in fh:
-                    if line.startswith("biaxial,"):
+                    if line.startswith(LOADING + ","):
                         first = int(line.split(",")[1]) - 1
                         break
             steps = s["steps"] - first
@@ -563,7 +590,7 @@ def make_report(args, factors, load_runs, size_runs, sizes, prep, iso_dir, work,
       ", ".join(f"{k} = {v}" for k, v in DEFAULT.items()) + " (dt as `[numerics] dt_fraction` of the contact "
       "time `pi sqrt(m_eff,min/kn)`).")
     w("- The quick scene is run once as it is; its `state/iso` (after compression and cohesive "
-      "re-equilibration) is the start of every loading-stage run (`[start] from_state`), so the loading "
+      "re-equilibration) is the start of every loading-stage run (`[sample] placement = \"state\"`), so the loading "
       "choices are compared on one identical sample. Sample-size runs prepare their own sample per seed.")
     w("- One factor at a time around the defaults. Curves `q/sigma0(eps11)` are interpolated on a common "
       f"grid (0 to {100 * E_MAX:g} %, step 0.01 %; rows every {100 * OUTPUT_STRAIN:g} %). Errors against the "
@@ -1125,11 +1152,11 @@ def defaults_text(R, size_stats, rel):
         if "real" in REC:
             w(f"| build (DEM_REAL) | double | double | double | double | {REC['real'][1]} |")
         if "I" in REC:
-            w(f"| `[biaxial] inertial_number` | {now(quick, 'biaxial', 'inertial_number', 1e-4):g} | {REC['I'][0]:g} | "
-              f"{now(paper, 'biaxial', 'inertial_number', 1e-4):g} | {REC['I'][1]:g} | see above |")
+            w(f"| `[[stage]] {LOADING}: xx = {{ inertial = I }}` | {inertial_number(quick):g} | {REC['I'][0]:g} | "
+              f"{inertial_number(paper):g} | {REC['I'][1]:g} | see above |")
         if "zeta" in REC:
-            w(f"| `[contact] zeta` | {now(quick, 'contact', 'zeta', 0.1):g} | {REC['zeta']:g} | "
-              f"{now(paper, 'contact', 'zeta', 0.1):g} | {REC['zeta']:g} | closest to the quasi-static curve; its "
+            w(f"| `[[stage]] {LOADING}: zeta` | {loading(quick).get('zeta', 0):g} | {REC['zeta']:g} | "
+              f"{loading(paper).get('zeta', 0):g} | {REC['zeta']:g} | closest to the quasi-static curve; its "
               "effect is below the seed spread |")
         w("")
     return "\n".join(L)
