@@ -10,6 +10,8 @@ RUN_DIR/analysis/ (the fields drawn here), RUN_DIR/vtk/ and merges `bands`,
 
   fig5_sizes_fabric     diameter histogram and contact orientation rose at iso
   fig6_stress_strain    q/sigma0 and eps_v against eps11, snapshots marked a, b, ...
+  stage_curves          every stage after the strain reference against its driven strain
+                        (q, eps_v against eps11; |s12| / s22, e against gamma for shear)
   fig6_strain_map       local strain invariant eps_q at the final state
   fig7_force_chains     force-chain maps of the marked snapshots (and one file each)
   fig8_band_zoom        zoom on a shear band, band limits dashed
@@ -380,6 +382,44 @@ def fig6_left(run, marks, save, states=()):
     save(fig, "fig6_stress_strain")
 
 
+def loaded_stages(run, ts):
+    """Rows of every stage after the last one that set the strain reference (the scene
+    echoed in summary.json), in file order: a loading curve with all its reversals."""
+    stages = load_summary(run).get("scene", {}).get("stage", [])
+    names = [st.get("name") for st in stages]
+    refs = [i for i, st in enumerate(stages) if st.get("set_reference")]
+    after = set(names[refs[-1] + 1:]) if refs else set(names)
+    return np.isin(ts["stage"], list(after))
+
+
+def fig_stage_curves(run, save):
+    """Every loaded stage's curve against its driven strain: q and eps_v against eps11,
+    or tau / sigma = |s12| / s22 and the void ratio against gamma for shear."""
+    path = os.path.join(run, "timeseries.csv")
+    if not os.path.exists(path):
+        return
+    ts = read_timeseries(path)
+    b = loaded_stages(run, ts)
+    if not np.any(b):
+        return
+    shear = np.ptp(ts["gamma"][b]) > 1e-9 if "gamma" in ts else False
+    fig, ax = plt.subplots(figsize=(5.8, 4.2))
+    ax2 = ax.twinx()
+    for name in dict.fromkeys(ts["stage"][b]):
+        m = ts["stage"] == name
+        if shear:
+            x, y, y2 = 100 * ts["gamma"][m], np.abs(ts["s12"][m]) / ts["s22"][m], ts["e"][m]
+        else:
+            x, y, y2 = 100 * ts["eps11"][m], ts["q_over_s0"][m], 100 * ts["epsv"][m]
+        ax.plot(x, y, "-", lw=1.2, label=name)
+        ax2.plot(x, y2, "--", lw=0.8)
+    ax.set_xlabel(r"$\gamma$ (%)" if shear else r"$\varepsilon_{11}$ (%)")
+    ax.set_ylabel(r"$|\sigma_{12}| / \sigma_{22}$" if shear else r"$(\sigma_{11}-\sigma_{22})/\sigma_0$")
+    ax2.set_ylabel("void ratio e (dashed)" if shear else r"$\varepsilon_v$ (%) (dashed, contraction > 0)")
+    ax.legend(fontsize=8, title="stage", title_fontsize=8)
+    save(fig, "stage_curves")
+
+
 def fig6_right(st, save, summary_bands):
     f = st.fields
     if f is None:
@@ -572,6 +612,7 @@ def main(argv=None):
     states = states_of(run)
     marks = marked(states)
     fig6_left(run, marks, save, states)
+    fig_stage_curves(run, save)
     if not states:
         print(f"figures: {run}: no state/ snapshots", file=sys.stderr)
         return 1
