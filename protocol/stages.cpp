@@ -60,16 +60,11 @@ void Protocol::run(const std::vector<Stage>& stages, Sink& sink) {
 }
 
 void Protocol::begin(const Stage& st, int index, bool first_init) {
-  dem::Cell& c = sim_.cell;
-  for (auto& m : c.mode) m = Control::Strain;
-  c.rate = Mat2{};
-  c.sigma_ext = Mat2{};
-  c.max_strain_rate = 0;
+  set_cell_control(st);
   if (st.kind == Kind::Shake) {
     sim_.model = {false, false, false, false};
     sim_.contact.mu = 0; sim_.contact.f0 = 0; sim_.contact.zeta = 0;
     shake_velocities(st.velocity, seed_ + 1 + uint64_t(index));
-    c.apply_rates();
     sim_.initialize();
   } else {
     const dem::ModelFlags m{st.mu > 0, st.cohesion > 0, st.rotation && st.mu > 0, st.zeta > 0};
@@ -80,6 +75,20 @@ void Protocol::begin(const Stage& st, int index, bool first_init) {
                          f0 != sim_.contact.f0 || zeta != sim_.contact.zeta;
     sim_.model = m;
     sim_.contact.mu = mu; sim_.contact.f0 = f0; sim_.contact.zeta = zeta;
+    if (changed) sim_.initialize();
+    if (st.bonds == Bonds::All) sim_.make_contacts_cohesive();
+    if (st.bonds == Bonds::None) Kokkos::deep_copy(sim_.nl.cohesive, 0);
+  }
+  start_stage(st);
+}
+
+void Protocol::set_cell_control(const Stage& st) {
+  dem::Cell& c = sim_.cell;
+  for (auto& m : c.mode) m = Control::Strain;
+  c.rate = Mat2{};
+  c.sigma_ext = Mat2{};
+  c.max_strain_rate = 0;
+  if (st.kind == Kind::Cell) {
     const int comp[3] = {0, 3, 1};  // xx, yy, xy in Cell's component order
     const Mat2 h = c.h;
     for (int k = 0; k < 3; ++k) {
@@ -97,15 +106,15 @@ void Protocol::begin(const Stage& st, int index, bool first_init) {
     // Critical damping of the cell mode for a packing of stiffness about kn.
     c.damping = real(st.cell_damping * 2 * std::sqrt(double(c.mass) * sim_.contact.kn));
     if (st.max_strain_rate > 0) c.max_strain_rate = real(st.max_strain_rate / units_.time());
-    c.apply_rates();
-    if (changed) sim_.initialize();
-    if (st.bonds == Bonds::All) sim_.make_contacts_cohesive();
-    if (st.bonds == Bonds::None) Kokkos::deep_copy(sim_.nl.cohesive, 0);
   }
+  c.apply_rates();
+}
+
+void Protocol::start_stage(const Stage& st) {
   StageLoop& L = run_.loop;
   L = StageLoop{};
   L.t0 = double(sim_.time);
-  L.h_start = c.h;
+  L.h_start = sim_.cell.h;
   const double dir = direction(st);
   const auto& snaps = st.out.snapshots;
   while (size_t(L.next_snap) < snaps.size() && dir * snaps[size_t(L.next_snap)] <= 1e-12) ++L.next_snap;

@@ -49,13 +49,16 @@ gtest_discover_tests(dem_conservation_tests
 # integrators' limits, size ratio, cohesion and friction ranges, fast and slow loading,
 # a long undamped run. Systems of 2 to 64 disks: like the conservation runs, one thread
 # (a second one only adds barrier waits to kernels this small).
-add_executable(dem_stability_tests main.cpp test_stability.cpp)
-target_link_libraries(dem_stability_tests PRIVATE dem_kernels GTest::gtest)
-set_target_properties(dem_stability_tests PROPERTIES
-  CROSSCOMPILING_EMULATOR "${CMAKE_COMMAND};-E;env;OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
-gtest_discover_tests(dem_stability_tests
-  DISCOVERY_TIMEOUT 60
-  PROPERTIES ENVIRONMENT "OMP_PROC_BIND=false" TIMEOUT 120)
+# They settle and load through the protocol's stage functions (needs fmt).
+if(TARGET dem_protocol)
+  add_executable(dem_stability_tests main.cpp test_stability.cpp)
+  target_link_libraries(dem_stability_tests PRIVATE dem_protocol GTest::gtest)
+  set_target_properties(dem_stability_tests PROPERTIES
+    CROSSCOMPILING_EMULATOR "${CMAKE_COMMAND};-E;env;OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
+  gtest_discover_tests(dem_stability_tests
+    DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "OMP_PROC_BIND=false" TIMEOUT 120)
+endif()
 
 # Fixed, seeded scenario that dumps its final state, and the comparison tool.
 add_executable(dem_trajectory trajectory_dump.cpp)

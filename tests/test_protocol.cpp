@@ -7,6 +7,7 @@
 
 #include "helpers.hpp"
 #include "measures.hpp"
+#include "sample.hpp"
 #include "stages.hpp"
 
 namespace {
@@ -27,12 +28,12 @@ protocol::RunState run_state(const dem::Simulation& sim) {
   return run;
 }
 
-// 16 disks of radius 0.25 on a 4 x 4 grid of pitch 5, at rest: out of contact however
-// the cell moves below.
+// 16 disks of radius 0.25 on a 4 x 4 grid of pitch 5 by 6, at rest: out of contact
+// however the cell moves below. The cell is not square, so that h11 and h22 differ.
 dem::Simulation free_disks() {
   std::vector<dem::test::Disk> d;
-  for (int i = 0; i < 16; ++i) d.push_back({2.5 + 5.0 * (i % 4), 2.5 + 5.0 * (i / 4), 0.25});
-  dem::Simulation sim = dem::test::make_sim(Mat2{20, 0, 0, 20}, d);
+  for (int i = 0; i < 16; ++i) d.push_back({2.5 + 5.0 * (i % 4), 3.0 + 6.0 * (i / 4), 0.25});
+  dem::Simulation sim = dem::test::make_sim(Mat2{20, 0, 0, 24}, d);
   sim.dt = real(0.01);
   return sim;
 }
@@ -133,6 +134,71 @@ TEST(Protocol, OedometricStagesKeepTheLateralStrainAtZero) {
   EXPECT_GT(run.ends[1].s11, run.ends[0].s11) << "compression raises the axial stress";
   EXPECT_GT(k0_loaded, 0);
   EXPECT_LT(k0_loaded, 1) << "the axial stress leads in oedometric loading";
+}
+
+// Simple shear at constant normal stress of a frictional packing (400 disks, mu = 0.5,
+// I = 1e-3, xx fixed, sigma22 at sigma0): after the transient the flow is steady, so the
+// stress ratio tau / sigma = |s12| / s22 averaged over gamma in [1, 1.5) and over
+// [1.5, 2) agree, within 0.04 (row-to-row scatter about 0.05 on this size, over 50 rows a
+// window), and lie in the range of 2D frictional disks (0.2 to 0.4: the critical-state
+// friction of disks at mu = 0.5, about 0.28 on 2,500 disks, docs/scene.md). sigma22 holds
+// its target within 3 % in every row (the cell lags the flow's fluctuations).
+TEST(Protocol, SimpleShearReachesASteadyStressRatio) {
+  protocol::SampleSpec spec;
+  spec.n = 400;
+  spec.seed = 11;
+  spec.placement = protocol::SampleSpec::Placement::Random;
+  spec.solid_fraction = 0.5;
+  const protocol::Sample smp = protocol::generate_sample(spec);
+  const Mat2 h{real(smp.h[0]), real(smp.h[1]), real(smp.h[2]), real(smp.h[3])};
+  std::vector<dem::test::Disk> d;
+  for (size_t i = 0; i < smp.radius.size(); ++i) d.push_back({smp.sx[i] * h.xx, smp.sy[i] * h.yy, smp.radius[i]});
+  dem::Simulation sim = dem::test::make_sim(h, d);
+  sim.dt = real(0.1) * sim.contact_time();
+  protocol::RunState run = run_state(sim);
+  protocol::Protocol proto(sim, run, protocol::Units{}, 1);
+  Stage compress;
+  compress.name = "compress";
+  compress.zeta = 0.1;
+  compress.xx = stress(1); compress.yy = stress(1);
+  compress.cell_damping = 0.1;
+  compress.max_strain_rate = 1e-2;
+  compress.until.equilibrium = true;
+  compress.until.stress_tolerance = 1e-2; compress.until.ke_ratio = 1e-3; compress.until.unbalanced = 1e-2;
+  compress.until.time = 1000;
+  compress.set_reference = true;
+  Stage shear;
+  shear.name = "shear";
+  shear.mu = 0.5; shear.zeta = 0.1;
+  shear.yy = stress(1);
+  shear.xy = rate(1e-3);
+  shear.cell_mass = 0.002;
+  shear.until.gamma = 2.0;
+  shear.out.every = 0.01;
+  protocol::Sink sink;
+  proto.run({compress, shear}, sink);
+  double sum[2] = {0, 0}, e[2] = {0, 0}, s22_err = 0;
+  int n[2] = {0, 0};
+  for (const auto& r : run.rows) {
+    if (r.stage != "shear") continue;
+    s22_err = std::max(s22_err, std::abs(r.s22 - 1));
+    if (r.gamma < 1) continue;
+    const int w = r.gamma < 1.5 ? 0 : 1;
+    sum[w] += std::abs(r.s12) / r.s22;
+    e[w] += r.e;
+    ++n[w];
+  }
+  ASSERT_GE(n[0], 45);
+  ASSERT_GE(n[1], 45);
+  const double m0 = sum[0] / n[0], m1 = sum[1] / n[1];
+  std::printf("simple shear: tau/sigma %.4f (gamma 1-1.5), %.4f (1.5-2); solid fraction %.4f, %.4f; max |s22 - 1| %.4f\n",
+              m0, m1, 1 / (1 + e[0] / n[0]), 1 / (1 + e[1] / n[1]), s22_err);
+  EXPECT_NEAR(m0, m1, 0.04);
+  for (double m : {m0, m1}) {
+    EXPECT_GT(m, 0.2);
+    EXPECT_LT(m, 0.4);
+  }
+  EXPECT_LT(s22_err, 0.03);
 }
 
 }  // namespace

@@ -15,7 +15,9 @@
 #include <vector>
 
 #include "helpers.hpp"
+#include "measures.hpp"
 #include "stability.hpp"
+#include "stages.hpp"
 
 using namespace dem;
 using namespace dem::test;
@@ -26,23 +28,33 @@ namespace {
 // Shared: a small dense packing under isotropic stress sigma0 = 1.
 // ---------------------------------------------------------------------------------
 
-double total_mass(const Simulation& sim) {
-  const Snapshot sn = snapshot(sim.p, sim.cell.h);
-  double m = 0;
-  for (double x : sn.mass) m += x;
-  return m;
+// The protocol's settling stage (scenes/quick.toml's compress and settle): both diagonal
+// components stress-controlled at sigma0, m_h = mass_ratio x total mass, eta =
+// damping_ratio x 2 sqrt(m_h kn), until the app's equilibrium criteria (max_k |Sigma_kk /
+// sigma0 - 1| < 1e-3, kinetic / elastic energy < 1e-5, mean resultant / mean contact
+// force < 1e-3, checked every 200 steps) or max_steps.
+protocol::Stage settle_stage(double mass_ratio, double damping_ratio, long max_steps) {
+  protocol::Stage st;
+  st.name = "settle";
+  st.xx = st.yy = {protocol::Axis::Mode::Stress, 1};
+  st.cell_mass = mass_ratio;
+  st.cell_damping = damping_ratio;
+  st.until.equilibrium = true;
+  st.until.steps = max_steps;
+  return st;
 }
 
-// Both diagonal components stress-controlled at sigma0 (the app's compression cell:
-// m_h = mass_ratio x total mass, eta = damping_ratio x 2 sqrt(m_h kn)).
+protocol::RunState run_state(const Simulation& sim) {
+  protocol::RunState run;
+  run.total_mass = protocol::total_mass(sim.p);
+  run.frame.h_ref = sim.cell.h;
+  return run;
+}
+
+// The protocol's cell control of the settling stage; the test sets the contact model.
 void stress_control(Simulation& sim, double sigma0, double mass_ratio, double damping_ratio) {
-  Cell& c = sim.cell;
-  c.mode[0] = c.mode[3] = Control::Stress;
-  c.mode[1] = c.mode[2] = Control::Strain;
-  c.rate = Mat2{};
-  c.sigma_ext = {real(sigma0), 0, 0, real(sigma0)};
-  c.mass = real(mass_ratio * total_mass(sim));
-  c.damping = real(damping_ratio * 2 * std::sqrt(double(c.mass) * sim.contact.kn));
+  protocol::RunState run = run_state(sim);
+  protocol::Protocol(sim, run, protocol::Units{sigma0, 1, 1}, 0).set_cell_control(settle_stage(mass_ratio, damping_ratio, 1));
 }
 
 struct SettleResult {
@@ -59,25 +71,47 @@ bool finite_state(const Simulation& sim) {
   return std::isfinite(double(st.xx + st.xy + st.yx + st.yy)) && std::isfinite(double(sim.cell.h.det()));
 }
 
-// Runs until the app's equilibrium criteria hold (checked every 200 steps, see
-// docs/physics.md): max_k |Sigma_kk / sigma0 - 1| < 1e-3, kinetic / elastic energy
-// < 1e-5, mean resultant / mean contact force < 1e-3.
+// Watches a settling stage: the kinetic energy at every check, and a blow-up (the
+// protocol's: a non-finite stress or cell, an overlap beyond a radius) as not finite.
+struct SettleWatch : protocol::Sink {
+  struct Blowup {};
+  SettleWatch(const Simulation& s, const protocol::RunState& r, SettleResult& o) : sim(s), run(r), out(o) {}
+  void step_done() override {
+    if (run.loop.step % 200 == 0) check();
+  }
+  void blowup(const std::string&) override { throw Blowup{}; }
+  void check() {
+    const Energies e = energies(sim.p, sim.nl, sim.cell, sim.contact);
+    out.max_ke = std::max(out.max_ke, double(e.kinetic_translation + e.kinetic_rotation));
+  }
+  const Simulation& sim;
+  const protocol::RunState& run;
+  SettleResult& out;
+};
+
+// The protocol's settling loop on the cell control and contact model already set.
 SettleResult settle(Simulation& sim, double sigma0, long max_steps) {
   SettleResult r;
-  for (long k = 1; k <= max_steps; ++k) {
-    sim.step();
-    if (k % 200) continue;
-    r.steps = k;
-    if (!finite_state(sim)) { r.finite = false; return r; }
-    const Mat2 st = sim.last.stress();
-    r.stress_err = std::max(std::abs(st.xx / sigma0 - 1), std::abs(st.yy / sigma0 - 1));
-    const Energies e = energies(sim.p, sim.nl, sim.cell, sim.contact);
-    const double ke = e.kinetic_translation + e.kinetic_rotation;
-    r.max_ke = std::max(r.max_ke, ke);
-    r.ke_ratio = e.elastic > 0 ? ke / e.elastic : 1;
-    r.unbalanced = unbalanced_force(sim.p, sim.nl, sim.cell, sim.contact);
-    if (r.stress_err < 1e-3 && r.ke_ratio < 1e-5 && r.unbalanced < 1e-3) { r.converged = true; break; }
+  protocol::RunState run = run_state(sim);
+  protocol::Protocol proto(sim, run, protocol::Units{sigma0, 1, 1}, 0);
+  const protocol::Stage st = settle_stage(1, 0, max_steps);  // advance_stage reads its until only
+  SettleWatch watch(sim, run, r);
+  proto.start_stage(st);
+  try {
+    proto.advance_stage(st, watch);
+  } catch (const SettleWatch::Blowup&) {
+    r.finite = false;
+    return r;
   }
+  watch.check();
+  r.steps = run.loop.step;
+  const Mat2 s = sim.last.stress();
+  r.stress_err = std::max(std::abs(s.xx / sigma0 - 1), std::abs(s.yy / sigma0 - 1));
+  const Energies e = energies(sim.p, sim.nl, sim.cell, sim.contact);
+  const double ke = e.kinetic_translation + e.kinetic_rotation;
+  r.ke_ratio = e.elastic > 0 ? ke / e.elastic : 1;
+  r.unbalanced = unbalanced_force(sim.p, sim.nl, sim.cell, sim.contact);
+  r.converged = r.stress_err < 1e-3 && r.ke_ratio < 1e-5 && r.unbalanced < 1e-3;
   r.max_rel_overlap = max_relative_overlap(sim.p, sim.nl, sim.cell);
   return r;
 }
@@ -929,9 +963,10 @@ LoadingRun biaxial_loading(double inertial_number, double strain) {
   // the loading criteria measure.
   quench(sim);
   const double h11_0 = sim.cell.h.xx;
-  stress_control(sim, 1.0, 0.002, 0.0);
-  sim.cell.mode[0] = Control::Strain;
-  sim.cell.rate.xx = real(-inertial_number * h11_0);
+  protocol::Stage load = settle_stage(0.002, 0.0, 1);  // the app's loading cell: xx at the rate
+  load.xx = {protocol::Axis::Mode::Rate, inertial_number};
+  protocol::RunState run = run_state(sim);
+  protocol::Protocol(sim, run, protocol::Units{}, 0).set_cell_control(load);
   sim.initialize();
   LoadingRun out;
   double err_sum = 0;
