@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Interrupted runs lose nothing: a run killed with SIGKILL during loading, and one
+# Interrupted runs lose nothing, in every stage kind: a run killed with SIGKILL during loading, and one
 # stopped with SIGTERM during compression, resumed with --resume (the latter on another
 # thread count), write a timeseries.csv and snapshots identical (byte for byte) to the
 # uninterrupted run's, as does the same run on one thread instead of two. The same holds
@@ -195,6 +195,23 @@ echo "shear-killed: SIGKILL with $(rows shear-killed shear) of $stotal shear row
 "$exe" --resume shear-killed --threads 2 --no-figures 2> shear-resume.log || fail "shear resume: $(tail -n 3 shear-resume.log)"
 grep -q "resuming at step" shear-resume.log || fail "shear: no resume message"
 same_results shear-killed shear-full
+
+# 2d. Every stage kind: the shear scene with a long shaking stage and a compression to
+# tight criteria, killed with SIGKILL once in the shaking stage (at row 10 of 50) and once
+# in the stress-controlled compression (at its row 5, every 200 steps, of many): each
+# resumes in that stage and ends byte-identical to the uninterrupted run.
+sed -e 's/until = { time = 5 }/until = { time = 100 }/' -e 's/output = { rows = 10 }/output = { rows = 50 }/' \
+    -e 's/ke_ratio = 1e-4/ke_ratio = 1e-6/' -e 's/output = { every_steps = 2000 }/output = { every_steps = 200 }/' \
+    shear.toml > kinds.toml
+"$exe" kinds.toml -o kinds-full --threads 2 --no-figures 2> kinds-full.log
+for kind in shake compress; do
+  at=$([ $kind = shake ] && echo 10 || echo 5)
+  start_and_wait kinds-$kind $kind $at kinds.toml
+  kill -KILL "$pid"; wait "$pid" 2>/dev/null || true
+  "$exe" --resume kinds-$kind --threads 2 --no-figures 2> kinds-$kind-resume.log || fail "$kind resume: $(tail -n 3 kinds-$kind-resume.log)"
+  grep -q "resuming at step .* (stage $kind)" kinds-$kind-resume.log || fail "$kind: did not resume in stage $kind: $(grep resuming kinds-$kind-resume.log)"
+  same_results kinds-$kind kinds-full
+done
 
 # 3. Damaged checkpoints are refused and change nothing.
 cp killed/checkpoint.bin good.bin
