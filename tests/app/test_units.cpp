@@ -9,6 +9,8 @@
 // And the loading rate follows the inertial number: d eps11 / d(t / t*) = I.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <sstream>
 #include <string>
@@ -96,11 +98,29 @@ TEST(Units, FromStateInOtherUnitsRefused) {
     EXPECT_NE(log.find(g + ":2: [units] " + key.substr(0, key.find(' '))), std::string::npos) << log;
     EXPECT_FALSE(apptest::fs::exists(d.path / "out")) << key;
   }
-  // In the state's units it loads (and runs to the end of loading).
-  const std::string g = d.write("same.toml", start + "[output]\ncheckpoint_minutes = 0\n" +
-                                             apptest::loading_stage("0.002", "[]"));
-  const std::string log = apptest::app_output(g + " -o " + (d.path / "same").string() + " --no-figures", &rc);
-  EXPECT_EQ(rc, 0) << log;
+  // In the state's units it loads and runs to the end of loading (damped and undamped),
+  // its first stage starting from the state's contacts: the forces and the neighbour
+  // list are rebuilt from the state, so its first row, one step on, has the contacts and
+  // the lateral stress of the original run's first loading row, also one step from it.
+  const auto before = apptest::read_timeseries(d.path / "run" / "timeseries.csv");
+  const auto first = std::find_if(before.rows.begin(), before.rows.end(),
+                                  [&](const auto& r) { return r.at(before.col("stage")) == "biaxial"; });
+  ASSERT_NE(first, before.rows.end());
+  const double c0 = std::stod(first->at(before.col("n_contacts"))), s0 = std::stod(first->at(before.col("s22")));
+  for (const std::string zeta : {"zeta = 0.1", "zeta = 0"}) {
+    std::string stage = apptest::loading_stage("0.002", "[]");
+    stage.replace(stage.find("zeta = 0.1"), 10, zeta);
+    const std::string g = d.write("same.toml", start + "[output]\ncheckpoint_minutes = 0\n" + stage);
+    const auto out = d.path / ("same" + std::to_string(zeta.size()));
+    const std::string log = apptest::app_output(g + " -o " + out.string() + " --no-figures", &rc);
+    EXPECT_EQ(rc, 0) << log;
+    const auto after = apptest::read_timeseries(out / "timeseries.csv");
+    ASSERT_FALSE(after.rows.empty()) << zeta;
+    const double c1 = std::stod(after.rows[0].at(after.col("n_contacts")));
+    const double s1 = std::stod(after.rows[0].at(after.col("s22")));
+    EXPECT_NEAR(c1, c0, 0.02 * c0) << zeta;
+    EXPECT_NEAR(s1, s0, 0.02) << zeta;
+  }
 }
 
 }  // namespace
