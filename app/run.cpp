@@ -283,7 +283,6 @@ class Runner : public protocol::Sink {
     r.put_scalar("run.loop.next_out", L.next_out);
     r.put_scalar("run.loop.next_snap", int64_t(L.next_snap));
     r.put_scalar("run.loop.peak", L.peak);
-    r.put_scalar("run.loop.last_row_step", int64_t(L.last_row_step));
     r.put_scalar("run.total_mass", run_.total_mass);
     r.put_scalar("run.solid_area", run_.solid_area);
     r.put_scalar("run.wall_seconds", wall_seconds());
@@ -307,7 +306,6 @@ class Runner : public protocol::Sink {
     L.next_out = r.scalar<double>("run.loop.next_out");
     L.next_snap = long(r.scalar<int64_t>("run.loop.next_snap"));
     L.peak = r.scalar<double>("run.loop.peak");
-    L.last_row_step = long(r.scalar<int64_t>("run.loop.last_row_step"));
     run_.total_mass = r.scalar<double>("run.total_mass");
     run_.solid_area = r.scalar<double>("run.solid_area");
     wall_before_ = r.scalar<double>("run.wall_seconds");

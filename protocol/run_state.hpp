@@ -50,7 +50,6 @@ struct StageLoop {
   double next_out = 0;         // next row: stage strain (Output::every) or stage step
   long next_snap = 0;          // index of the next snapshot strain
   double peak = -std::numeric_limits<double>::infinity();  // largest q (|s12|) of its rows
-  long last_row_step = -1;     // stage step of its latest row
 };
 
 struct RunState {

@@ -203,7 +203,6 @@ bool Protocol::measured_end(const Stage& st, Sink& sink) {
 
 void Protocol::record(const Stage& st, Sink& sink) {
   run_.rows.push_back(measure(st.name));
-  run_.loop.last_row_step = run_.loop.step;
   const Row& r = run_.rows.back();
   sink.row(r);
   if (!st.out.peak_state.empty()) {
