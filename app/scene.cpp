@@ -286,14 +286,14 @@ Stage read_stage(const std::string& file, const toml::node& node, int index) {
   const Reader u = r.sub("until");
   protocol::Until& un = st.until;
   if (shake) u.only({"time", "steps"});
-  else u.only({"eps11", "eps22", "gamma", "time", "steps", "equilibrium", "q_over_p", "tau_over_sigma", "check_every"});
+  else u.only({"eps11", "eps22", "gamma", "time", "steps", "equilibrium", "sin_phi", "tau_over_sigma", "check_every"});
   u.number("eps11", un.eps11, -0.9, 0.9);
   u.number("eps22", un.eps22, -0.9, 0.9);
   u.number("gamma", un.gamma, -100, 100);
   u.number("time", un.time, 0, inf);
   if (un.time && !(*un.time > 0)) u.fail(u.node("time"), "time", "must be > 0");
   if (u.has("steps")) { long k = 0; u.integer("steps", k, 1, 1L << 62); un.steps = k; }
-  u.number("q_over_p", un.q_over_p, -2, 2);
+  u.number("sin_phi", un.sin_phi, -1, 1);
   u.number("tau_over_sigma", un.tau_over_sigma, -100, 100);
   u.integer("check_every", un.check_every, 1, 1000000);
   if (const toml::node* eq = u.node("equilibrium")) {

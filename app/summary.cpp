@@ -60,7 +60,7 @@ toml::table effective_scene(const Scene& sc) {
     if (u.gamma) until.insert("gamma", *u.gamma);
     if (u.time) until.insert("time", *u.time);
     if (u.steps) until.insert("steps", int64_t(*u.steps));
-    if (u.q_over_p) until.insert("q_over_p", *u.q_over_p);
+    if (u.sin_phi) until.insert("sin_phi", *u.sin_phi);
     if (u.tau_over_sigma) until.insert("tau_over_sigma", *u.tau_over_sigma);
     if (u.equilibrium)
       until.insert("equilibrium", toml::table{{"stress_tolerance", u.stress_tolerance}, {"ke_ratio", u.ke_ratio},

@@ -48,7 +48,7 @@ struct Until {
   double stress_tolerance = 1e-3;      // |sigma_k / sigma0 - target_k| of stress-controlled components
   double ke_ratio = 1e-5;              // kinetic / elastic energy
   double unbalanced = 1e-3;            // mean resultant / mean contact force
-  std::optional<double> q_over_p;      // q / p = (s11 - s22) / ((s11 + s22) / 2) reaches this (>= if > 0, <= if < 0)
+  std::optional<double> sin_phi;       // (s11 - s22) / (s11 + s22), the mobilised sin phi, reaches this (>= if > 0, <= if < 0)
   std::optional<double> tau_over_sigma;  // s12 / s22 reaches this
   long check_every = 200;
 };

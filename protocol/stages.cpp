@@ -129,7 +129,7 @@ void Protocol::advance_stage(const Stage& st, Sink& sink) {
   if (u.time) fixed = long(std::ceil(*u.time * tu / sim_.dt));
   if (u.steps) fixed = fixed < 0 ? *u.steps : std::min(fixed, *u.steps);
   const long every = st.out.rows > 0 ? std::max(1L, fixed / st.out.rows) : st.out.every_steps;
-  bool checks = u.equilibrium || u.q_over_p || u.tau_over_sigma;
+  bool checks = u.equilibrium || u.sin_phi || u.tau_over_sigma;
   for (int k = 0; k < 3; ++k) checks = checks || (k != drv && st.strain_limit(k));
   const long check = u.check_every;
   const auto& snaps = st.out.snapshots;
@@ -186,7 +186,7 @@ bool Protocol::measured_end(const Stage& st, Sink& sink) {
       if (reached(strain(sim_.cell.h, run_.loop.h_start, k), lim, lim < 0 ? -1 : 1)) return true;
     }
   const double s11 = s.xx / s0, s22 = s.yy / s0, s12 = 0.5 * (s.xy + s.yx) / s0;
-  if (u.q_over_p && reached(2 * (s11 - s22) / (s11 + s22), *u.q_over_p, *u.q_over_p < 0 ? -1 : 1)) return true;
+  if (u.sin_phi && reached((s11 - s22) / (s11 + s22), *u.sin_phi, *u.sin_phi < 0 ? -1 : 1)) return true;
   if (u.tau_over_sigma && reached(s12 / s22, *u.tau_over_sigma, *u.tau_over_sigma < 0 ? -1 : 1)) return true;
   if (!u.equilibrium) return false;
   double ds = 0;

@@ -136,6 +136,48 @@ TEST(Protocol, OedometricStagesKeepTheLateralStrainAtZero) {
   EXPECT_LT(k0_loaded, 1) << "the axial stress leads in oedometric loading";
 }
 
+// Terminations by a stress ratio: biaxial compression (sigma22 at sigma0) of the
+// compressed 64-disk packing until the mobilised sin phi = (s11 - s22) / (s11 + s22)
+// reaches 0.4 (it rises from 0 to about 0.5 within 0.6 % of strain), with a strain limit
+// far beyond: it ends at the first check (every 50 steps, a row at each) where the ratio
+// is reached, well below the strain limit; the row before is short of it.
+TEST(Protocol, StageEndsWhenTheStressRatioIsReached) {
+  dem::Simulation sim = dem::test::make_sim(Mat2{9, 0, 0, 9}, dem::test::random_disks(64, Mat2{9, 0, 0, 9}, 1.5, 7));
+  sim.dt = real(0.1) * sim.contact_time();
+  protocol::RunState run = run_state(sim);
+  protocol::Protocol proto(sim, run, protocol::Units{}, 1);
+  Stage compress;
+  compress.name = "compress";
+  compress.zeta = 0.1;
+  compress.xx = stress(1); compress.yy = stress(1);
+  compress.cell_damping = 0.1;
+  compress.until.equilibrium = true;
+  compress.until.stress_tolerance = 1e-2; compress.until.ke_ratio = 1e-3; compress.until.unbalanced = 1e-2;
+  compress.until.time = 400;
+  compress.set_reference = true;
+  Stage load;
+  load.name = "load";
+  load.mu = 0.5; load.zeta = 0.1;
+  load.xx = rate(1e-3);
+  load.yy = stress(1);
+  load.cell_mass = 0.002;
+  load.until.eps11 = 0.2;
+  load.until.sin_phi = 0.4;
+  load.until.check_every = 50;
+  load.out.every_steps = 50;
+  protocol::Sink sink;
+  proto.run({compress, load}, sink);
+  const protocol::Row& end = run.ends.at(1);
+  const double ratio = (end.s11 - end.s22) / (end.s11 + end.s22);
+  std::printf("stress-ratio end: sin phi %.4f at eps11 %.5f after %ld steps\n", ratio, end.eps11, run.loop.step);
+  EXPECT_GE(ratio, 0.4);
+  EXPECT_LT(end.eps11, 0.05) << "the ratio, not the strain limit, ended the stage";
+  ASSERT_GE(run.rows.size(), 2u);
+  const protocol::Row& before = run.rows[run.rows.size() - 2];
+  ASSERT_EQ(before.stage, "load");
+  EXPECT_LT((before.s11 - before.s22) / (before.s11 + before.s22), 0.4) << "not already reached at the check before";
+}
+
 // Simple shear at constant normal stress of a frictional packing (400 disks, mu = 0.5,
 // I = 1e-3, xx fixed, sigma22 at sigma0): after the transient the flow is steady, so the
 // stress ratio tau / sigma = |s12| / s22 averaged over gamma in [1, 1.5) and over
