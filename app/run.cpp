@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <sstream>
 
 #include <fmt/format.h>
 
@@ -15,9 +16,9 @@
 #include "sample.hpp"
 #include "signals.hpp"
 #include "stability.hpp"
+#include "results.hpp"
 #include "stages.hpp"
 #include "state.hpp"
-#include "results.hpp"
 #include "summary.hpp"
 
 namespace app {

@@ -1,6 +1,6 @@
-// The biaxial protocol: sample generation, shaking, isotropic compression, biaxial
-// loading. Writes timeseries.csv, summary.json, state/ and checkpoint.bin into the
-// output folder.
+// A run of a scene: the sample (generated or read from a state), then the scene's stages
+// through the protocol library, this file being the protocol's sink. Writes
+// timeseries.csv, summary.json, state/, run.log and checkpoint.bin into the output folder.
 #pragma once
 #include <string>
 
