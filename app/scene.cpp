@@ -249,13 +249,15 @@ Stage read_stage(const std::string& file, const toml::node& node, int index) {
   if (!tab) Reader(file, &node, nullptr, "[[stage]]").fail(&node, "", "must be a table");
   Stage st;
   st.line = int(node.source().begin.line);
+  // Kind and name first: messages about the other keys name the stage.
+  const Reader numbered(file, &node, tab, "[[stage]] " + std::to_string(index + 1));
   std::string kind = "cell";
-  Reader(file, &node, tab, "[[stage]] " + std::to_string(index + 1)).string("kind", kind, {"cell", "shake"});
+  numbered.string("kind", kind, {"cell", "shake"});
   st.kind = kind == "shake" ? protocol::Kind::Shake : protocol::Kind::Cell;
   st.name = kind == "shake" ? "shake" : "stage" + std::to_string(index + 1);
-  Reader(file, &node, tab, "[[stage]] " + std::to_string(index + 1)).string("name", st.name);
+  numbered.string("name", st.name);
   if (st.name.empty() || st.name.find_first_of(",\"\n/ ") != std::string::npos)
-    Reader(file, &node, tab, "[[stage]]").fail(tab->get("name"), "name", "must be non-empty, without spaces, commas, quotes or slashes");
+    numbered.fail(tab->get("name"), "name", "must be non-empty, without spaces, commas, quotes or slashes");
   const Reader r(file, &node, tab, "[stage " + st.name + "]");
   const bool shake = st.kind == protocol::Kind::Shake;
   if (shake)
