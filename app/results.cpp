@@ -12,8 +12,6 @@ using protocol::Row;
 
 namespace {
 
-const char* kStrain[3] = {"eps11", "eps22", "gamma"};
-
 void put_row(SummaryFields& f, const std::string& prefix, const Row& r) {
   for (const auto& c : protocol::kRowColumns) {
     const std::string name = c.name;
@@ -59,7 +57,7 @@ SummaryFields result_fields(const Scene& sc, const protocol::RunState& run) {
     std::vector<protocol::CurvePoint> curve;
     for (const Row* r : rows) curve.push_back({dir * (r->*x), d == 2 ? std::abs(r->s12) : std::abs(r->q)});
     const protocol::CurveMeasures m = protocol::curve_measures(curve);
-    const std::string y = d == 2 ? "s12" : "q_over_s0", xs = kStrain[d];
+    const std::string y = d == 2 ? "s12" : "q_over_s0", xs = protocol::kStrainName[d];
     const std::string peak = st.out.peak_state == "peak" ? "" : st.out.peak_state + "_";
     f.insert(f.end(), {{peak + "peak." + xs, dir * m.peak_eps11}, {peak + "peak." + y, m.peak_q},
                        {peak + "residual." + y, m.residual_q}, {peak + "residual.onset_" + xs, dir * m.onset_eps11}});

@@ -159,22 +159,23 @@ void read_sample(const Reader& r, Scene& sc) {
   std::string placement = "grid";
   r.string("sizes", sc.sizes, {"uniform", "uniform_area", "bidisperse", "lognormal", "table"});
   r.string("placement", placement, {"grid", "random", "state"});
-  // Keys that belong to one size law or placement only.
-  const std::map<std::string, std::vector<std::string>> for_kind{
-      {"r_ratio", {"uniform", "uniform_area"}}, {"size_ratio", {"bidisperse"}}, {"large_fraction", {"bidisperse"}},
-      {"sigma_ln", {"lognormal"}}, {"max_ratio", {"lognormal"}}, {"table", {"table"}}, {"table_by", {"table"}},
-      {"grid_spacing", {"grid"}}, {"solid_fraction", {"random"}}, {"state", {"state"}}};
   r.only({"n", "seed", "sizes", "placement", "r_ratio", "size_ratio", "large_fraction", "sigma_ln", "max_ratio",
           "table", "table_by", "grid_spacing", "solid_fraction", "state"},
          {{"mean_diameter", "moved to [units] mean_diameter"}, {"density", "moved to [units] density"}});
-  for (const auto& [key, kinds] : for_kind) {
-    if (!r.has(key.c_str())) continue;
-    const std::string& have = (key == "grid_spacing" || key == "solid_fraction" || key == "state") ? placement : sc.sizes;
-    if (std::find(kinds.begin(), kinds.end(), have) == kinds.end())
-      r.fail(r.node(key.c_str()), key, "applies only to " + std::string(key == "grid_spacing" || key == "solid_fraction" ||
-                                                                          key == "state" ? "placement = \"" : "sizes = \"") +
-                                            kinds.front() + "\"" + (kinds.size() > 1 ? " or \"" + kinds[1] + "\"" : ""));
-  }
+  // Keys that belong to one size law or one placement only.
+  using Owners = std::map<std::string, std::vector<std::string>>;
+  const auto belong = [&](const Owners& owners, const char* choice, const std::string& have) {
+    for (const auto& [key, values] : owners) {
+      if (!r.has(key.c_str()) || std::find(values.begin(), values.end(), have) != values.end()) continue;
+      std::string which;
+      for (const auto& v : values) which += (which.empty() ? std::string(choice) + " = \"" : " or \"") + v + "\"";
+      r.fail(r.node(key.c_str()), key, "applies only to " + which);
+    }
+  };
+  belong({{"r_ratio", {"uniform", "uniform_area"}}, {"size_ratio", {"bidisperse"}}, {"large_fraction", {"bidisperse"}},
+          {"sigma_ln", {"lognormal"}}, {"max_ratio", {"lognormal"}}, {"table", {"table"}}, {"table_by", {"table"}}},
+         "sizes", sc.sizes);
+  belong({{"grid_spacing", {"grid"}}, {"solid_fraction", {"random"}}, {"state", {"state"}}}, "placement", placement);
   long n = s.n, seed = long(s.seed);
   r.integer("n", n, 2, 100000000);
   r.integer("seed", seed, 0, 1L << 62);
@@ -314,7 +315,7 @@ Stage read_stage(const std::string& file, const toml::node& node, int index) {
   // component in the direction it moves. Everything else is measured and may never come.
   const int drv = st.driver();
   for (int k = 0; k < 3; ++k) {
-    const char* key = k == 0 ? "eps11" : k == 1 ? "eps22" : "gamma";
+    const char* key = protocol::kStrainName[k];
     const auto& lim = st.strain_limit(k);
     if (!lim) continue;
     const Axis& a = st.axis(k);
@@ -330,7 +331,7 @@ Stage read_stage(const std::string& file, const toml::node& node, int index) {
   if (!ends)
     r.fail(u.table() ? u.node("equilibrium") ? u.node("equilibrium") : nullptr : nullptr, "until",
            "no condition that surely ends the stage: give time or steps, or a strain of the component driven at a "
-           "rate (" + std::string(drv >= 0 ? (drv == 0 ? "eps11" : drv == 1 ? "eps22" : "gamma") : "none is driven") +
+           "rate (" + std::string(drv >= 0 ? protocol::kStrainName[drv] : "none is driven") +
            "); equilibrium, stress ratios and strains of stress-controlled components may never be met");
 
   const Reader o = r.sub("output");
@@ -441,11 +442,7 @@ Scene parse_scene(const std::string& text, const std::string& path) {
     // Each state label is written once per run.
     std::vector<std::string> own{st.out.end_state, st.out.peak_state};
     const int d = st.driver();
-    for (double x : st.out.snapshots) {
-      char buf[64];
-      std::snprintf(buf, sizeof buf, "%s%05.2f", d == 0 ? "eps" : d == 1 ? "eps22_" : "gamma", 100 * x);
-      own.push_back(buf);
-    }
+    for (double x : st.out.snapshots) own.push_back(protocol::snapshot_label(d, x));
     for (const auto& l : own) {
       if (l.empty()) continue;
       if (l.find_first_of("/ \n\"") != std::string::npos) r.fail(nullptr, "output", "state label \"" + l + "\" has a space, quote or slash");

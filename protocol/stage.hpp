@@ -4,6 +4,7 @@
 // scene parser fills it, protocol/stages runs it.
 #pragma once
 #include <cmath>
+#include <cstdio>
 #include <optional>
 #include <string>
 #include <vector>
@@ -32,6 +33,18 @@ struct Axis {
   double value = 0;
   bool moves() const { return mode == Mode::Rate && value != 0; }
 };
+
+// Names of the strains of xx, yy and xy: timeseries columns and until keys.
+inline constexpr const char* kStrainName[3] = {"eps11", "eps22", "gamma"};
+
+// Label of the state that a stage driven by component `driver` writes at its strain x:
+// eps01.00 (xx, in percent), eps22_01.00 (yy), gamma10.00 (xy).
+inline std::string snapshot_label(int driver, double x) {
+  const char* prefix[3] = {"eps", "eps22_", "gamma"};
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%s%05.2f", prefix[driver], 100 * x);
+  return buf;
+}
 
 enum class Kind { Shake, Cell };
 // Bonds at the stage start: every touching pair bonded, all bonds removed, or kept.

@@ -30,8 +30,6 @@ double direction(const Stage& st) {
 // A strain running in direction `dir` has reached `target`.
 bool reached(double e, double target, double dir) { return dir > 0 ? e >= target : e <= target; }
 
-const char* kAxisName[3] = {"eps11", "eps22", "gamma"};
-const char* kLabelPrefix[3] = {"eps", "eps22_", "gamma"};
 
 }  // namespace
 
@@ -158,11 +156,11 @@ void Protocol::advance_stage(const Stage& st, Sink& sink) {
       if (st.out.every > 0) L.next_out = e + dir * st.out.every;
     }
     if (size_t(L.next_snap) < snaps.size() && reached(e, snaps[size_t(L.next_snap)] - dir * 1e-12, dir)) {
-      sink.state(fmt::format("{}{:05.2f}", kLabelPrefix[drv], 100 * snaps[size_t(L.next_snap)]));
+      sink.state(snapshot_label(drv, snaps[size_t(L.next_snap)]));
       ++L.next_snap;
     }
     if (e_end != kNone)
-      sink.progress(fmt::format("{} {:.2f}% / {:.2f}%", kAxisName[drv], 100 * e, 100 * e_end), e / e_end);
+      sink.progress(fmt::format("{} {:.2f}% / {:.2f}%", kStrainName[drv], 100 * e, 100 * e_end), e / e_end);
     else if (fixed > 0)
       sink.progress(fmt::format("t {:.1f} / {:.1f}", double(L.step) * sim_.dt / tu, double(fixed) * sim_.dt / tu),
                     double(L.step) / double(fixed));

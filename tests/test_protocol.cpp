@@ -38,6 +38,28 @@ dem::Simulation free_disks() {
   return sim;
 }
 
+// 64 random disks (overlaps allowed) in a 9 x 9 cell, Gear at a tenth of the contact time.
+dem::Simulation packing64() {
+  dem::Simulation sim = dem::test::make_sim(Mat2{9, 0, 0, 9}, dem::test::random_disks(64, Mat2{9, 0, 0, 9}, 1.5, 7));
+  sim.dt = real(0.1) * sim.contact_time();
+  return sim;
+}
+
+// Frictionless isotropic compression to sigma0 (the quick scene's, with light criteria)
+// up to `time`; its end is the strain reference.
+Stage compression(double time) {
+  Stage st;
+  st.name = "compress";
+  st.zeta = 0.1;
+  st.xx = stress(1); st.yy = stress(1);
+  st.cell_damping = 0.1;
+  st.until.equilibrium = true;
+  st.until.stress_tolerance = 1e-2; st.until.ke_ratio = 1e-3; st.until.unbalanced = 1e-2;
+  st.until.time = time;
+  st.set_reference = true;
+  return st;
+}
+
 // Every control mode, and mixes of them: the disks feel no force, so their reduced
 // coordinates stay what they were, to the last bit, while the cell strains; a
 // rate-controlled component follows h = h0 (1 - rate t / t*) (xy: h12 = rate h22 t / t*);
@@ -92,19 +114,10 @@ TEST(Protocol, HomogeneousCellStrainMovesFreeDisksAffinely) {
 // Oedometric compression and unloading of a frictional packing: h22 and h12 are held,
 // so eps22 and gamma are exactly 0 in every row, while sigma22 / sigma11 = K0 < 1.
 TEST(Protocol, OedometricStagesKeepTheLateralStrainAtZero) {
-  dem::Simulation sim = dem::test::make_sim(Mat2{9, 0, 0, 9}, dem::test::random_disks(64, Mat2{9, 0, 0, 9}, 1.5, 7));
-  sim.dt = real(0.1) * sim.contact_time();
+  dem::Simulation sim = packing64();
   protocol::RunState run = run_state(sim);
   protocol::Protocol proto(sim, run, protocol::Units{}, 1);
-  Stage compress;
-  compress.name = "compress";
-  compress.zeta = 0.1;
-  compress.xx = stress(1); compress.yy = stress(1);
-  compress.cell_damping = 0.1;
-  compress.until.equilibrium = true;
-  compress.until.stress_tolerance = 1e-2; compress.until.ke_ratio = 1e-3; compress.until.unbalanced = 1e-2;
-  compress.until.time = 400;
-  compress.set_reference = true;
+  const Stage compress = compression(400);
   Stage load;
   load.name = "load";
   load.mu = 0.5; load.zeta = 0.1;
@@ -142,19 +155,10 @@ TEST(Protocol, OedometricStagesKeepTheLateralStrainAtZero) {
 // far beyond: it ends at the first check (every 50 steps, a row at each) where the ratio
 // is reached, well below the strain limit; the row before is short of it.
 TEST(Protocol, StageEndsWhenTheStressRatioIsReached) {
-  dem::Simulation sim = dem::test::make_sim(Mat2{9, 0, 0, 9}, dem::test::random_disks(64, Mat2{9, 0, 0, 9}, 1.5, 7));
-  sim.dt = real(0.1) * sim.contact_time();
+  dem::Simulation sim = packing64();
   protocol::RunState run = run_state(sim);
   protocol::Protocol proto(sim, run, protocol::Units{}, 1);
-  Stage compress;
-  compress.name = "compress";
-  compress.zeta = 0.1;
-  compress.xx = stress(1); compress.yy = stress(1);
-  compress.cell_damping = 0.1;
-  compress.until.equilibrium = true;
-  compress.until.stress_tolerance = 1e-2; compress.until.ke_ratio = 1e-3; compress.until.unbalanced = 1e-2;
-  compress.until.time = 400;
-  compress.set_reference = true;
+  const Stage compress = compression(400);
   Stage load;
   load.name = "load";
   load.mu = 0.5; load.zeta = 0.1;
@@ -199,16 +203,8 @@ TEST(Protocol, SimpleShearReachesASteadyStressRatio) {
   sim.dt = real(0.1) * sim.contact_time();
   protocol::RunState run = run_state(sim);
   protocol::Protocol proto(sim, run, protocol::Units{}, 1);
-  Stage compress;
-  compress.name = "compress";
-  compress.zeta = 0.1;
-  compress.xx = stress(1); compress.yy = stress(1);
-  compress.cell_damping = 0.1;
-  compress.max_strain_rate = 1e-2;
-  compress.until.equilibrium = true;
-  compress.until.stress_tolerance = 1e-2; compress.until.ke_ratio = 1e-3; compress.until.unbalanced = 1e-2;
-  compress.until.time = 1000;
-  compress.set_reference = true;
+  Stage compress = compression(1000);
+  compress.max_strain_rate = 1e-2;  // the loose random packing collapses slowly
   Stage shear;
   shear.name = "shear";
   shear.mu = 0.5; shear.zeta = 0.1;
