@@ -24,12 +24,13 @@ int main(int argc, char** argv) {
   CLI::App cli{"dem-biaxial: periodic 2D DEM cell test (a scene's stages: shaking, compression, biaxial, shear, ...)"};
   std::string scene_file, outdir, resume;
   int threads = 0;
-  bool no_figures = false;
+  bool no_figures = false, check = false;
   cli.add_option("scene", scene_file, "Scene file (TOML), documented in docs/scene.md");
   cli.add_option("-o,--output", outdir, "Output folder (default: results/<scene name>)");
   cli.add_option("--resume", resume, "Continue the interrupted run in this output folder from its checkpoint.bin");
   cli.add_option("--threads", threads, "Host threads for the OpenMP backend (default: all cores)")->check(CLI::Range(1, 4096));
   cli.add_flag("--no-figures", no_figures, "Do not draw figures at the end of the run");
+  cli.add_flag("--check", check, "Only read and validate the scene (exit 0 if it is valid, 2 with file:line: key: why if not)");
   CLI11_PARSE(cli, argc, argv);
   if (scene_file.empty() == resume.empty()) {
     std::cerr << "error: give a scene file, or --resume OUTDIR (not both)\n" << cli.help();
@@ -51,6 +52,7 @@ int main(int argc, char** argv) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;
   }
+  if (check) return 0;
   if (outdir.empty()) outdir = "results/" + std::filesystem::path(scene_file).stem().string();
 
   // Kokkos reads its own options from argv; pass the thread count that way (3.4 and 4.x).

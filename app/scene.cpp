@@ -336,11 +336,12 @@ Stage read_stage(const std::string& file, const toml::node& node, int index) {
 
   const Reader o = r.sub("output");
   protocol::Output& out = st.out;
-  o.only({"rows", "every_steps", "every", "snapshots", "end_state", "peak_state"});
+  o.only({"rows", "every_steps", "every", "snapshots", "start_state", "end_state", "peak_state"});
   o.integer("rows", out.rows, 1, 1000000);
   o.integer("every_steps", out.every_steps, 1, 1L << 40);
   o.number("every", out.every, 0, 100, true);
   o.numbers("snapshots", out.snapshots, -100, 100);
+  o.string("start_state", out.start_state);
   o.string("end_state", out.end_state);
   o.string("peak_state", out.peak_state);
   const int ways = int(o.has("rows")) + int(o.has("every_steps")) + int(o.has("every"));
@@ -440,7 +441,7 @@ Scene parse_scene(const std::string& text, const std::string& path) {
       r.fail(nullptr, "name", "\"" + st.name + "\" is also the name of the stage at line " + std::to_string(names[st.name]));
     names[st.name] = st.line;
     // Each state label is written once per run.
-    std::vector<std::string> own{st.out.end_state, st.out.peak_state};
+    std::vector<std::string> own{st.out.start_state, st.out.end_state, st.out.peak_state};
     const int d = st.driver();
     for (double x : st.out.snapshots) own.push_back(protocol::snapshot_label(d, x));
     for (const auto& l : own) {

@@ -67,7 +67,7 @@ toml::table effective_scene(const Scene& sc) {
                                               {"unbalanced", u.unbalanced}});
     const auto& o = st.out;
     toml::table out{{"rows", int64_t(o.rows)}, {"every_steps", int64_t(o.every_steps)}, {"every", o.every},
-                    {"snapshots", array_of(o.snapshots)}, {"end_state", o.end_state}, {"peak_state", o.peak_state}};
+                    {"snapshots", array_of(o.snapshots)}, {"start_state", o.start_state}, {"end_state", o.end_state}, {"peak_state", o.peak_state}};
     toml::table stage{{"name", st.name}, {"until", until}, {"output", out}, {"set_reference", st.set_reference}};
     if (st.kind == protocol::Kind::Shake) {
       stage.insert("kind", "shake");

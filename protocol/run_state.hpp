@@ -23,7 +23,8 @@ struct RunFrame {
 struct Row {
   std::string stage;
   double step = 0, time = 0, eps11 = 0, eps22 = 0, epsv = 0, s11 = 0, s22 = 0, s12 = 0, q = 0, e = 0, z = 0,
-         z_nr = 0, contacts = 0, cohesive = 0, broken = 0, ke = 0, gamma = 0;
+         z_nr = 0, contacts = 0, cohesive = 0, broken = 0, ke = 0, gamma = 0,
+         epsv_area = 0;  // epsv: eps11 + eps22; epsv_area: the true area change 1 - A / A_ref
 };
 
 // The numeric columns, in file order: the one list that the CSV header, the row format
@@ -40,6 +41,7 @@ inline constexpr RowColumn kRowColumns[] = {
     {"e", &Row::e, "{:.8g}"},             {"z", &Row::z, "{:.6g}"},          {"z_no_rattlers", &Row::z_nr, "{:.6g}"},
     {"n_contacts", &Row::contacts, "{:.0f}"}, {"n_cohesive", &Row::cohesive, "{:.0f}"},
     {"n_broken", &Row::broken, "{:.0f}"}, {"ke", &Row::ke, "{:.6g}"},       {"gamma", &Row::gamma, "{:.8g}"},
+    {"epsv_area", &Row::epsv_area, "{:.8g}"},
 };
 
 // The stage in progress.

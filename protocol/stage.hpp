@@ -71,6 +71,7 @@ struct Output {
   long every_steps = 0;   // a row every this many steps, and one at the end
   double every = 0;       // a row every this much of the stage's strain, and one at the end
   std::vector<double> snapshots;  // states at these stage strains (sorted)
+  std::string start_state;  // label of a state written once the stage is set up ("" for none)
   std::string end_state;  // label of a state written at the stage end ("" for none)
   std::string peak_state; // label of the state at the row of largest |q| (|s12| for shear)
 };

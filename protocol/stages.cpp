@@ -46,6 +46,7 @@ void Protocol::run(const std::vector<Stage>& stages, Sink& sink) {
     if (!run_.ready) {
       begin(st, run_.stage, run_.stage == 0);
       run_.ready = true;
+      if (!st.out.start_state.empty()) sink.state(st.out.start_state);
     }
     advance_stage(st, sink);
     run_.ends.push_back(measure(st.name));
@@ -222,6 +223,7 @@ Row Protocol::measure(const std::string& stage) const {
   r.eps11 = strain(h, h0, 0);
   r.eps22 = strain(h, h0, 1);
   r.epsv = r.eps11 + r.eps22;
+  r.epsv_area = 1.0 - double(h.det()) / double(h0.det());
   r.gamma = strain(h, h0, 2);
   const double s0 = units_.sigma0;
   const Mat2 st = sim_.last.stress();

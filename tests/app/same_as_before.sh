@@ -3,15 +3,16 @@
 # 64-disk scene of small_before_stages.toml written as stages, must give every row of
 # small_before_stages.csv (made by 882a611, the last commit with the fixed protocol)
 # byte for byte. Since then the file's comment line is gone (the header is the first
-# line) and a last column, gamma, was added; both are dropped before comparing.
+# line) and two last columns, gamma and epsv_area, were added; both are dropped before
+# comparing.
 # Usage: same_as_before.sh DEM_BIAXIAL WORKDIR
 set -euo pipefail
 exe=$1 work=$2 ref=$(dirname "$0")/reference
 rm -rf "$work" && mkdir -p "$work"
 "$exe" "$ref/small.toml" -o "$work/run" --no-figures > "$work/log" 2>&1 || { cat "$work/log"; exit 1; }
 grep -v '^#' "$ref/small_before_stages.csv" > "$work/before.csv"
-sed 's/,[^,]*$//' "$work/run/timeseries.csv" > "$work/now.csv"
-head -1 "$work/run/timeseries.csv" | grep -q ',gamma$' || { echo "last column is not gamma"; exit 1; }
+sed 's/,[^,]*,[^,]*$//' "$work/run/timeseries.csv" > "$work/now.csv"
+head -1 "$work/run/timeseries.csv" | grep -q ',gamma,epsv_area$' || { echo "last columns are not gamma,epsv_area"; exit 1; }
 if ! cmp "$work/before.csv" "$work/now.csv"; then
   diff "$work/before.csv" "$work/now.csv" | head -20
   exit 1
