@@ -159,6 +159,9 @@ endif()
 if(TARGET dem_app)
   add_subdirectory(fuzz)
 endif()
+if(TARGET dem_biaxial AND TARGET dem_analyze)
+  add_subdirectory(study)
+endif()
 
 # Sample generation (host-only, no Kokkos): gtest's own main, since main.cpp brings Kokkos up.
 if(TARGET dem_sample)

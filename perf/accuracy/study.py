@@ -10,11 +10,12 @@ Run it with `bash perf/accuracy/run.sh` (builds the apps if needed, then this sc
    integrator, precision, skin, I and zeta are
    compared on an identical sample. The run itself is also the n = 2,500, seed 1 point
    of the sample-size series.
-2. Writes one derived scene per grid point into build/accuracy/runs/<name>/scene.toml and
-   runs `dem-biaxial` (nice 10, --threads 1, at most --jobs at a time). A run whose
-   summary.json exists and whose scene.toml is unchanged is kept (the study resumes);
-   a run that fails (a blow-up at a large step) is recorded in failed.json and not retried
-   unless --retry-failed.
+2. Writes one derived scene per grid point into build/accuracy/scenes/<name>.toml and runs
+   them through the study engine (study/engine.py: Snakemake, the engine of every study;
+   nice 10, --threads 1, --jobs at a time; the loading runs wait for the preparation).
+   A run whose summary.json exists and whose scene is unchanged is kept (the study
+   resumes); a run that fails (a blow-up at a large step) has no summary.json and is
+   reported from its log, logs/<name>.log, and tried again at the next call.
 3. Compares each run's q/sigma0(eps11) curve, peak, final e and z with the factor's
    reference run on a common eps11 grid and writes docs/accuracy.md (tables, defaults)
    and docs/accuracy/cost_error.png, docs/accuracy/curves.png.
@@ -24,22 +25,21 @@ primary measure, wall seconds (noisy: the machine is shared) the secondary one.
 Sample-size runs do their own preparation, so their cost includes it.
 """
 import argparse
-import copy
 import datetime
 import json
 import math
 import os
-import platform
-import subprocess
+import shutil
 import sys
-import threading
-import time
 import tomllib
 from pathlib import Path
 
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "study"))
+import engine  # noqa: E402  (the study engine: Snakemake)
+import scene_toml  # noqa: E402
 BASE_SCENE = ROOT / "scenes" / "quick.toml"
 PAPER_SCENE = ROOT / "scenes" / "paper.toml"
 
@@ -107,43 +107,12 @@ SIZES_TIER2 = [(6400, (3,)), (22500, (1,))]
 
 
 # --- scenes and runs --------------------------------------------------------------------
-def fmt_num(x):
-    return f"{x:g}"
-
-
 def load_name(p):
     return ("load-dt{dt:g}-{integrator}-{real}-skin{skin:g}-sort{sort}-I{I:g}-zeta{zeta:g}".format(**p))
 
 
-def toml_value(v):
-    if isinstance(v, dict):  # an inline table (a stage's xx, until, output)
-        return "{ " + ", ".join(f"{k} = {toml_value(x)}" for k, x in v.items()) + " }" if v else "{}"
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, str):
-        return json.dumps(v)
-    if isinstance(v, int):
-        return str(v)
-    if isinstance(v, float):
-        return repr(v)
-    if isinstance(v, list):
-        return "[" + ", ".join(toml_value(x) for x in v) + "]"
-    raise TypeError(v)
-
-
 def toml_dump(d):
-    out = ["# Written by perf/accuracy/study.py from scenes/quick.toml; keys: docs/scene.md"]
-    for sec, tab in d.items():
-        if sec == "stage":
-            continue
-        out.append(f"\n[{sec}]")
-        for k, v in tab.items():
-            out.append(f"{k} = {toml_value(v)}")
-    for st in d.get("stage", []):  # in order, after the sections
-        out.append("\n[[stage]]")
-        for k, v in st.items():
-            out.append(f"{k} = {toml_value(v)}")
-    return "\n".join(out) + "\n"
+    return scene_toml.dump(d, "Written by perf/accuracy/study.py from scenes/quick.toml; keys: docs/scene.md")
 
 
 class Run:
@@ -226,100 +195,43 @@ def app_path(preset):
     return ROOT / "build" / preset / "app" / "dem-biaxial"
 
 
-def loadavg():
-    try:
-        return os.getloadavg()[0]
-    except OSError:
-        return float("nan")
+def run_all(runs, folder, args, jobs, after=None):
+    """Runs `runs` through the study engine in `folder` (scenes/, runs/, logs/): at most `jobs`
+    at a time; a run whose kind is in `after` waits for the run named there."""
+    (folder / "scenes").mkdir(parents=True, exist_ok=True)
+    plan = {}
+    for r in runs:
+        text = toml_dump(r.scene)
+        path = folder / "scenes" / f"{r.name}.toml"
+        if not path.exists() or path.read_text() != text:
+            if path.exists():  # another scene under the same name: its old run goes
+                shutil.rmtree(folder / "runs" / r.name, ignore_errors=True)
+            path.write_text(text)
+        plan[r.name] = dict(scene=str(path), app=str(app_path(r.preset)), analyzer="-", figures=False,
+                            after=[after[r.kind]] if after and r.kind in after else [])
+    engine.write_plan(str(folder), plan, args.threads)
+    return engine.run(str(folder), engine.Engine(cores=jobs * args.threads, nice=args.nice, quiet=True))
 
 
-def execute(run, args, log):
-    """Runs one scene unless its complete result is already there."""
-    d = run.dir
-    d.mkdir(parents=True, exist_ok=True)
-    text = toml_dump(run.scene)
-    scene_file = d / "scene.toml"
-    same = scene_file.exists() and scene_file.read_text() == text
-    if same and (d / "summary.json").exists():
-        return "kept"
-    if same and (d / "failed.json").exists() and not args.retry_failed:
-        return "kept (failed)"
-    lock = d / "running.pid"
-    try:  # another study process runs it now
-        os.kill(int(lock.read_text()), 0)
-        return "running elsewhere"
-    except (OSError, ValueError):
-        pass
-    lock.write_text(str(os.getpid()))
-    for f in ("summary.json", "failed.json", "meta.json"):
-        (d / f).unlink(missing_ok=True)
-    scene_file.write_text(text)
-    cmd = ["nice", "-n", str(args.nice), str(app_path(run.preset)), str(scene_file), "-o", str(d / "out"),
-           "--threads", str(args.threads), "--no-figures"]
-    meta = dict(cmd=cmd, start=datetime.datetime.utcnow().isoformat() + "Z", load_start=loadavg())
-    log(f"start {run.name}")
-    t0 = time.time()
-    with open(d / "run.log", "w") as lf:
-        rc = subprocess.call(cmd, stdout=lf, stderr=subprocess.STDOUT, cwd=ROOT)
-    lock.unlink(missing_ok=True)
-    meta.update(rc=rc, wall=time.time() - t0, end=datetime.datetime.utcnow().isoformat() + "Z",
-                load_end=loadavg())
-    (d / "meta.json").write_text(json.dumps(meta, indent=1))
-    if rc == 0 and (d / "out" / "summary.json").exists():
-        (d / "summary.json").write_text((d / "out" / "summary.json").read_text())
-        log(f"done  {run.name} ({meta['wall']:.0f} s)")
-        return "ran"
-    tail = (d / "run.log").read_text().strip().splitlines()[-3:]
-    (d / "failed.json").write_text(json.dumps(dict(rc=rc, log_tail=tail), indent=1))
-    log(f"FAIL  {run.name} (rc {rc}): {tail[-1] if tail else ''}")
-    return "failed"
-
-
-def schedule(lanes, args, iso_ready, log):
-    """At most args.jobs runs at a time. Worker k takes the next ready run of lane k % len(lanes)
-    (lane 0: sample sizes, large first; lane 1: loading runs, cheap first), else of any lane;
-    loading runs wait for the iso state."""
-    lanes = [list(x) for x in lanes]
-    cv = threading.Condition()
-
-    def take(k):
-        with cv:
-            while True:
-                if not any(lanes):
-                    return None
-                for lane in lanes[k % len(lanes):] + lanes[:k % len(lanes)]:
-                    for j, r in enumerate(lane):
-                        if not r.needs_iso or iso_ready():
-                            return lane.pop(j)
-                cv.wait(timeout=5)
-
-    def worker(k):
-        while (r := take(k)) is not None:
-            try:
-                execute(r, args, log)
-            finally:
-                with cv:
-                    cv.notify_all()
-
-    ts = [threading.Thread(target=worker, args=(k,)) for k in range(args.jobs)]
-    for t in ts:
-        t.start()
-    for t in ts:
-        t.join()
+def meta(run):
+    """Where, when and under which load a run ran (the engine's logs/<name>.json)."""
+    f = run.dir.parent.parent / "logs" / f"{run.name}.json"
+    return json.loads(f.read_text()) if f.exists() else {}
 
 
 # --- results ----------------------------------------------------------------------------
 def read_result(run):
     d = run.dir
-    if (d / "failed.json").exists() and not (d / "summary.json").exists():
-        f = json.loads((d / "failed.json").read_text())
-        return dict(failed=True, why=(f.get("log_tail") or [""])[-1])
+    log = d.parent.parent / "logs" / f"{run.name}.log"
     if not (d / "summary.json").exists():
-        return None
+        if not log.exists():
+            return None
+        tail = [x for x in log.read_text(errors="replace").strip().splitlines() if x.strip()]
+        return dict(failed=True, why=tail[-1] if tail else "")
     s = json.loads((d / "summary.json").read_text())
-    meta = json.loads((d / "meta.json").read_text()) if (d / "meta.json").exists() else {}
+    m = meta(run)
     rows = []
-    with open(d / "out" / "timeseries.csv") as f:
+    with open(d / "timeseries.csv") as f:
         header = None
         for line in f:
             if line.startswith("#"):
@@ -339,7 +251,7 @@ def read_result(run):
                 ke=float(np.mean(a[:, cols["ke"]])),
                 qg=np.interp(GRID, eps, q), steps=int(s["steps"]), load_steps=load_steps,
                 ps_load=load_steps * s["particles"], ps_total=int(s["steps"]) * s["particles"],
-                wall=s["wall_seconds"], load=(meta.get("load_start", float("nan")), meta.get("load_end", float("nan"))),
+                wall=s["wall_seconds"], load=(m.get("load_start", float("nan")), m.get("load_end", float("nan"))),
                 peak_q=s["peak"]["q_over_s0"], peak_eps=s["peak"]["eps11"], final_e=s["final"]["e"],
                 # iso: the settle stage's end state (none in a run from the iso state)
                 final_z=s["final"]["z"], iso_e=s.get("iso", {}).get("e", float("nan")),
@@ -393,27 +305,20 @@ def main():
     ap.add_argument("--nice", type=int, default=10, help="nice level of the runs (default 10)")
     ap.add_argument("--tier", type=int, default=2, help="2 (default): the grid of docs/accuracy.md; 1: without its expensive points")
     ap.add_argument("--report-only", action="store_true", help="no runs; tables and figures from what exists")
-    ap.add_argument("--retry-failed", action="store_true", help="rerun runs recorded as failed")
     ap.add_argument("--only", default="", help="comma-separated factor keys (and 'size') to run; default all")
     args = ap.parse_args()
     work = Path(args.work)
     (work / "runs").mkdir(parents=True, exist_ok=True)
-    logf = open(work / "study.log", "a")
-    lk = threading.Lock()
 
     def log(msg):
-        line = f"{datetime.datetime.utcnow():%H:%M:%S} {msg}"
-        with lk:
-            print(line, flush=True)
-            logf.write(line + "\n")
-            logf.flush()
+        print(f"{datetime.datetime.utcnow():%H:%M:%S} {msg}", flush=True)
 
     prep = size_run(2500, 1, prep=True)
     prep.scene = base_scene()          # scenes/quick.toml unchanged, apart from the curve resolution
     loading(prep.scene)["output"]["every"] = OUTPUT_STRAIN
     prep.scene["output"] = dict(progress_seconds=60.0)
     prep.dir = work / "runs" / prep.name
-    iso_dir = prep.dir / "out" / "state" / "iso"
+    iso_dir = prep.dir / "state" / "iso"
 
     only = set(filter(None, args.only.split(",")))
     factors = [f for f in FACTORS if f["tier"] <= args.tier]
@@ -461,18 +366,12 @@ def main():
             full_runs[r.name] = r
 
     if not args.report_only:
-        # Lane 0: the preparation, then the sample sizes, large first; lane 1: the loading runs,
-        # cheap first (cost ~ 1 / (dt I)).
-        sizes_lane = [prep] + sorted((r for r in runs[1:] if r.kind == "size"), key=lambda r: (-r.n, r.seed))
-        load_lane = sorted((r for r in runs if r.kind == "load"), key=lambda r: 1 / (r.params["dt"] * r.params["I"]))
-        log(f"{len(runs)} runs in {work}")
-        schedule([sizes_lane, load_lane], args, lambda: (prep.dir / "summary.json").exists(), log)
-
+        # The loading runs start from the preparation's iso state: they wait for it.
+        log(f"{len(runs)} runs in {work} (study engine, {args.jobs} at a time)")
+        run_all(runs, work, args, args.jobs, after={"load": prep.name})
         timing = timing_runs(iso_dir, work)
-        tj = argparse.Namespace(**vars(args))
-        tj.jobs = 1
         log(f"timing: {len(timing)} runs, one at a time")
-        schedule([timing], tj, lambda: (prep.dir / "summary.json").exists(), log)
+        run_all(timing, work / "timing", args, 1)
 
     make_report(args, factors, load_runs, size_runs, sizes, prep, iso_dir, work, full_runs)
 
@@ -485,7 +384,7 @@ def timing_runs(iso_dir, work):
             loading(r.scene)["until"]["eps11"] = TIMING_STRAIN
             loading(r.scene)["output"]["every"] = 5e-4
             r.name = f"{r.name}-rep{k}"
-            r.dir = work / "timing" / r.name
+            r.dir = work / "timing" / "runs" / r.name
             r.params = p
             out.append(r)
     return out
@@ -499,16 +398,16 @@ def timing_table(w, work):
         f = r.dir / "summary.json"
         if f.exists():
             s = json.loads(f.read_text())
-            meta = json.loads((r.dir / "meta.json").read_text())
+            m = meta(r)
             first = None
-            with open(r.dir / "out" / "timeseries.csv") as fh:
+            with open(r.dir / "timeseries.csv") as fh:
                 for line in fh:
                     if line.startswith(LOADING + ","):
                         first = int(line.split(",")[1]) - 1
                         break
             steps = s["steps"] - first
             rates.setdefault(load_name(r.params), []).append((steps * s["particles"] / s["wall_seconds"],
-                                                              meta.get("load_start", float("nan"))))
+                                                              m.get("load_start", float("nan"))))
     if not rates:
         return {}
     base = np.median([x for x, _ in rates.get(load_name(P()), [(float("nan"), 0)])])
@@ -555,12 +454,8 @@ def make_report(args, factors, load_runs, size_runs, sizes, prep, iso_dir, work,
     w = md.append
     now = datetime.datetime.utcnow()
     # Machine and load, from the run metadata.
-    metas = []
-    timing_dirs = [r.dir for r in timing_runs(Path("/nonexistent"), work)]
-    for d in [r.dir for r in list(load_runs.values()) + list(size_runs.values()) + list(full_runs.values())] + timing_dirs:
-        m = d / "meta.json"
-        if m.exists():
-            metas.append(json.loads(m.read_text()))
+    every = list(load_runs.values()) + list(size_runs.values()) + list(full_runs.values())
+    metas = [m for m in map(meta, every + timing_runs(Path("/nonexistent"), work)) if m]
     loads = [x for m in metas for x in (m.get("load_start"), m.get("load_end")) if x is not None]
     dates = sorted(m["start"] for m in metas)
     cpu = "unknown CPU"
