@@ -1,5 +1,6 @@
 #include "report.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -19,13 +20,24 @@ Json vec2(const Vec2& v) {
   return a;
 }
 
+// A line's angle to the horizontal (axis 2) and to the vertical (axis 1, the loading
+// axis), both in [0, 90], from its angle in [0, 180) to the horizontal.
+double to_horizontal(double deg) { return std::min(deg, 180 - deg); }
+double to_vertical(double deg) { return std::abs(90 - deg); }
+
+Json pq_json(const Direction& d) {
+  Json pq = Json::array();
+  pq.push_back(d.p);
+  pq.push_back(d.q);
+  return pq;
+}
+
 Json family_json(const Family& f, double mean_d) {
   Json o = Json::object();
-  Json pq = Json::array();
-  pq.push_back(f.dir().p);
-  pq.push_back(f.dir().q);
-  o["direction"] = pq;
+  o["direction"] = pq_json(f.dir());
   o["angle_deg"] = f.measured_angle_deg;
+  o["angle_to_horizontal_deg"] = to_horizontal(f.measured_angle_deg);
+  o["angle_to_vertical_deg"] = to_vertical(f.measured_angle_deg);
   o["admissible_angle_deg"] = f.dir().angle_deg;
   o["period_d"] = f.dir().period / mean_d;
   o["normal"] = vec2(f.dir().normal);
@@ -61,13 +73,10 @@ Json bands_json(const BandResult& r, double mean_d, const CrackStats& cr, bool f
   o["count_total"] = total;
   o["families_found"] = int(r.families.size());
   o["angle_deg"] = f ? f->measured_angle_deg : nan;
+  o["angle_to_horizontal_deg"] = f ? to_horizontal(f->measured_angle_deg) : nan;
+  o["angle_to_vertical_deg"] = f ? to_vertical(f->measured_angle_deg) : nan;
   o["admissible_angle_deg"] = f ? f->dir().angle_deg : nan;
-  if (f) {
-    Json pq = Json::array();
-    pq.push_back(f->dir().p);
-    pq.push_back(f->dir().q);
-    o["direction"] = pq;
-  }
+  if (f) o["direction"] = pq_json(f->dir());
   double w = 0;
   if (f) for (const auto& b : f->bands) w += b.width;
   o["width_d"] = f ? w / f->bands.size() / mean_d : nan;
@@ -85,6 +94,21 @@ Json bands_json(const BandResult& r, double mean_d, const CrackStats& cr, bool f
   Json fams = Json::array();
   for (const auto& fam : r.families) fams.push_back(family_json(fam, mean_d));
   o["families"] = fams;
+  // Every admissible direction's periodic contrast, by name: the band's direction is the
+  // largest; the others (the cell diagonal (1, 1) among them) say how clear the choice was.
+  Json contrast = Json::object();
+  Json dirs = Json::array();
+  for (const auto& c : r.candidates) {
+    contrast["p" + std::to_string(c.dir.p) + "_q" + std::to_string(c.dir.q)] = c.contrast;
+    Json d = Json::object();
+    d["direction"] = pq_json(c.dir);
+    d["angle_deg"] = c.dir.angle_deg;
+    d["period_d"] = c.dir.period / mean_d;
+    d["contrast"] = c.contrast;
+    dirs.push_back(d);
+  }
+  o["direction_contrast"] = contrast;
+  o["directions"] = dirs;
   return o;
 }
 

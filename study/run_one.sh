@@ -1,7 +1,6 @@
 #!/usr/bin/env bash
 # One run of a study (a Snakemake job): continues RUN_DIR from its checkpoint when it has
 # one, else starts the scene afresh in an empty RUN_DIR; then dem-analyze and the figures
-# when asked for.
 # when asked for. At the end it writes META: where and when it ran, under which load.
 # Usage: run_one.sh APP SCENE RUN_DIR THREADS ANALYZER FIGURES META
 #   ANALYZER: the dem-analyze binary, or - for none; FIGURES: 1 to draw scripts/figures.py

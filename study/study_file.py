@@ -30,7 +30,7 @@ class Study:
 
 
 DEFAULT_QUANTITIES = ["peak.q_over_s0", "peak.eps11", "residual.q_over_s0", "final.e", "final.z",
-                      "final.z_no_rattlers", "bands.direction_angle_deg"]
+                      "final.z_no_rattlers", "bands.angle_to_horizontal_deg"]
 SLURM_KEYS = {"partition": str, "time": str, "mem_mb": int, "jobs": int, "extra": list}
 
 
@@ -131,7 +131,7 @@ def load(path):
     only("aggregate", ag, {"group_by", "quantities", "frequencies", "curves"})
     swept = [k for sw in s.sweeps for k, _ in sw]
     if swept.count("label") > 1:
-        fail("sweep", "label", "only one sweep can carry labels", [i for i, sw in enumerate(s.sweeps) if sw[0][0] == "label" or "label" in dict(sw)][1])
+        fail("sweep", "label", "only one sweep can carry labels", [i for i, sw in enumerate(s.sweeps) if "label" in dict(sw)][1])
     default_groups = []
     for sw in s.sweeps:  # a labelled sweep is grouped by its label, the others by their keys
         ks = dict(sw)
@@ -142,6 +142,9 @@ def load(path):
             fail("aggregate", "group_by", f"{k!r} is not a swept key")
     s.quantities = typed("aggregate", ag, "quantities", list, DEFAULT_QUANTITIES)
     s.frequencies = typed("aggregate", ag, "frequencies", list, ["bands.direction"])
+    for k in ("group_by", "quantities", "frequencies"):
+        if not all(isinstance(x, str) for x in getattr(s, k)):
+            fail("aggregate", k, "a list of names (strings)")
     s.curves = typed("aggregate", ag, "curves", list, [{"x": "eps11", "y": "q_over_s0"}])
     for c in s.curves:
         if not isinstance(c, dict) or not {"x", "y"} <= set(c) or not set(c) <= {"x", "y", "stage"}:

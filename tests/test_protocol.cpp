@@ -108,6 +108,12 @@ TEST(Protocol, HomogeneousCellStrainMovesFreeDisksAffinely) {
       EXPECT_NEAR(now[k], expect, 1e-12 * std::abs(was[k == 2 ? 1 : k])) << "component " << k;
     }
     if (c.xx.mode == Axis::Mode::Stress) EXPECT_LT(h.xx, h0.xx) << "no contact stress: the target compresses";
+    // The row's true area change against the cell and the engineering strains: with h21 = 0
+    // the area ratio is (1 - eps11)(1 - eps22), whatever h12 does.
+    const protocol::Row r = proto.measure("move");
+    EXPECT_NEAR(r.epsv_area, 1 - double(h.xx * h.yy) / double(h0.xx * h0.yy), 1e-14);
+    EXPECT_NEAR(r.epsv_area, r.eps11 + r.eps22 - r.eps11 * r.eps22, 1e-14);
+    EXPECT_EQ(r.epsv, r.eps11 + r.eps22);
   }
 }
 

@@ -335,6 +335,15 @@ TEST(AnalyzeAppStates, RunFolderEndToEnd) {
   const double expect = make_direction(fin.h, 1, -1).angle_deg;
   EXPECT_NEAR(b.at("admissible_angle_deg").get<double>(), expect, 1e-9);
   EXPECT_NEAR(b.at("angle_deg").get<double>(), expect, 3);
+  // The same line's angle to the horizontal and to the vertical (axis 1) add up to 90 deg.
+  const double a = b.at("angle_deg").get<double>();
+  EXPECT_NEAR(b.at("angle_to_horizontal_deg").get<double>(), std::min(a, 180 - a), 1e-12);
+  EXPECT_NEAR(b.at("angle_to_horizontal_deg").get<double>() + b.at("angle_to_vertical_deg").get<double>(), 90, 1e-12);
+  // Every admissible direction has its contrast; the band's (1, -1) is the largest.
+  const Json& dc = b.at("direction_contrast");
+  ASSERT_TRUE(dc.contains("p1_q-1") && dc.contains("p1_q1") && dc.contains("p1_q0") && dc.contains("p0_q1"));
+  for (const auto& [k, v] : dc.items()) EXPECT_LE(v.get<double>(), dc.at("p1_q-1").get<double>()) << k;
+  EXPECT_EQ(dc.size(), b.at("directions").size());
   EXPECT_NEAR(b.at("width_d").get<double>(), 5 * make_direction(fin.h, 1, -1).period / d.period, 1.0);
   EXPECT_GT(b.at("broken_fraction_inside").get<double>(), 0.9);
   EXPECT_NEAR(s.at("fabric").at("contacts").get<double>(), double(iso.c.size()), 0);

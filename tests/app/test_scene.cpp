@@ -182,6 +182,9 @@ TEST(Stage, TwoStagesWriteOneStateLabel) {
   // A snapshot's label (eps01.00) against another stage's end state.
   expect_refused(a + "output = { end_state = \"eps01.00\" }\n" + b + "output = { every = 1e-3, snapshots = [0.01] }\n",
                  6, "[stage b] output", "state \"eps01.00\" is also written by the stage at line 1");
+  // A stage's start and end state under one label.
+  expect_refused(a + "output = { start_state = \"x\", end_state = \"x\" }\n", 1, "[stage a] output",
+                 "state \"x\" is also written by the stage at line 1");
   // The label the app writes on a blow-up.
   expect_refused(a + "output = { end_state = \"blowup\" }\n", 1, "[stage a] output",
                  "state \"blowup\" is also written on a blow-up");
