@@ -184,6 +184,7 @@ void get_simulation(const Records& r, dem::Simulation& out, RunFrame& frame_out)
   nl.t_pairs = to_view<View1<int>>(tp, "t_pairs", np);
   nl.ft = get_view<View1<real>>(r, "nl.ft", np); nl.cohesive = get_view<View1<int>>(r, "nl.cohesive", np);
   nl.touching = get_view<View1<int>>(r, "nl.touching", np); nl.fij = get_view<View2<real>>(r, "nl.fij", np);
+  ++nl.version;  // new pairs: per-pair caches are stale
 
   auto& c = sim.cell;
   const auto cm = r.get<real>("cell.mats", 2);
@@ -202,7 +203,11 @@ void get_simulation(const Records& r, dem::Simulation& out, RunFrame& frame_out)
   const auto k = get_host<real, 1>(r, "contact", 5);
   sim.contact = {k[0], k[1], k[2], k[3], k[4]};
   const auto m = get_host<int, 1>(r, "model", 4);
-  sim.model = {m[0] != 0, m[1] != 0, m[2] != 0, m[3] != 0};
+  sim.model = dem::ModelFlags::none()
+                  .with_friction(m[0] != 0)
+                  .with_cohesion(m[1] != 0)
+                  .with_rotation(m[2] != 0)
+                  .with_damping(m[3] != 0);
   const int32_t scheme = r.scalar<int32_t>("scheme");
   if (scheme != int(dem::Integrator::Gear) && scheme != int(dem::Integrator::Verlet)) r.fail("record 'scheme' out of range");
   sim.scheme = dem::Integrator(scheme);

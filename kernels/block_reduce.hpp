@@ -3,61 +3,12 @@
 // the threads (SpeedSplit), and each block's partial sum is kept and added in block
 // order. On a device: Kokkos's parallel_reduce.
 #pragma once
-#include <algorithm>
 #include <chrono>
 #include <vector>
 
-#include "types.hpp"
+#include "host_perf.hpp"
 
 namespace dem {
-
-namespace detail {
-
-// The split of one call site's blocks between the threads. A short call gets a static
-// split, one share a thread sized by that thread's blocks per second over the previous
-// calls: the vCPUs of a shared machine run at different speeds (for hours, or for a
-// while), and a dynamic schedule costs a rendezvous and a handout per chunk, about 5 us a
-// call (Kokkos 3.4, OpenMP, 2 threads), 3-5 % of a 22,500-disk pass. A longer call is
-// handed out dynamically: the cost is then small, and a thread descheduled during the
-// call is helped.
-struct SpeedSplit {
-  static constexpr double kStaticUpTo = 5e-4;  // s: the last call's time, for a static split
-  std::vector<double> rate;     // blocks per second of share t, smoothed; 0: not measured
-  std::vector<double> seconds;  // share t's time in the last call
-  std::vector<int> bounds;      // share t: blocks bounds[t] .. bounds[t + 1] - 1
-  double wall = 0;              // the last call's time
-
-  bool static_split() const { return wall < kStaticUpTo; }
-  void plan(int nb, int threads) {
-    if (int(rate.size()) != threads) { rate.assign(threads, 0); seconds.assign(threads, 0); }
-    // Shares in proportion to the rates, none under a quarter of the fastest one's (a
-    // share cut to nothing would never be measured again).
-    const double fastest = *std::max_element(rate.begin(), rate.end());
-    auto weight = [&](int t) { return fastest > 0 ? std::max(rate[t], fastest / 4) : 1.0; };
-    double total = 0;
-    for (int t = 0; t < threads; ++t) total += weight(t);
-    bounds.assign(threads + 1, nb);
-    double acc = 0;
-    for (int t = 0; t < threads; ++t) {
-      bounds[t] = int(nb * (acc / total) + 0.5);
-      acc += weight(t);
-    }
-  }
-  // Each share's rate in this call, limited to a change by a factor 1.5 (a thread
-  // descheduled once keeps most of its share), blended into the smoothed one.
-  void learn() {
-    wall = 0;
-    for (size_t t = 0; t < rate.size(); ++t) {
-      wall = std::max(wall, seconds[t]);
-      const int blocks = bounds[t + 1] - bounds[t];
-      if (blocks < 1 || seconds[t] <= 0) continue;
-      const double r = blocks / seconds[t];
-      rate[t] = rate[t] > 0 ? 0.7 * rate[t] + 0.3 * std::min(1.5 * rate[t], std::max(rate[t] / 1.5, r)) : r;
-    }
-  }
-};
-
-}  // namespace detail
 
 // Sum over blocks 0 .. nb-1 of f(blk, acc), which adds block blk's terms to acc (T: zero
 // when value-initialised, operator+=).
@@ -113,28 +64,6 @@ T ordered_sum(const char* name, int n, const F& f) {
     for (int i = blk * B; i < end; ++i) f(i, acc);
   });
 }
-
-// op folded over 0 and x[0 .. n-1], n <= B, in a fixed order that a host compiler
-// vectorises: L interleaved partial results from 0 (x[n .. B-1] are zeroed for it), then
-// a fixed tree. Folded one by one, a block's terms make one chain of dependent operations.
-template <int B, class Op>
-KOKKOS_INLINE_FUNCTION real lane_fold(real* x, int n, Op op) {
-  constexpr int L = B % 8 == 0 ? 8 : 1;
-  for (int q = n; q < B; ++q) x[q] = 0;
-  real l[L] = {};
-  for (int g = 0; g < B; g += L)
-    for (int q = 0; q < L; ++q) l[q] = op(l[q], x[g + q]);
-  if constexpr (L == 8) return op(op(op(l[0], l[1]), op(l[2], l[3])), op(op(l[4], l[5]), op(l[6], l[7])));
-  else return l[0];
-}
-struct Plus {
-  KOKKOS_INLINE_FUNCTION real operator()(real a, real b) const { return a + b; }
-};
-struct Larger {  // NaNs are skipped, as by a running dem::max from 0
-  KOKKOS_INLINE_FUNCTION real operator()(real a, real b) const { return dem::max(a, b); }
-};
-template <int B> KOKKOS_INLINE_FUNCTION real lane_sum(real* x, int n) { return lane_fold<B>(x, n, Plus{}); }
-template <int B> KOKKOS_INLINE_FUNCTION real lane_max(real* x, int n) { return lane_fold<B>(x, n, Larger{}); }
 
 // N sums at once, for ordered_sum.
 template <int N>

@@ -1,5 +1,8 @@
 #include "force.hpp"
 
+#include <string>
+#include <utility>
+
 #include "block_reduce.hpp"
 #include "integrator.hpp"
 
@@ -22,10 +25,21 @@ struct PairSums {
   }
 };
 
-constexpr const char* kernel_name(bool f, bool c) {
-  return c ? (f ? "dem::force_cohesive_frictional" : "dem::force_cohesive")
-           : (f ? "dem::force_frictional" : "dem::force_frictionless");
+// The force kernels' names with the model's four features, for profiles:
+// "dem::force_pairs[friction,cohesion,rotation,damping]", "dem::force_gather[]" for the
+// elastic normal force alone.
+template <class M>
+std::string with_features(const char* kernel) {
+  std::string n = std::string("dem::") + kernel + "[", sep;
+  for (const auto& [on, f] : {std::pair{M::friction, "friction"}, std::pair{M::cohesion, "cohesion"},
+                              std::pair{M::rotation, "rotation"}, std::pair{M::damping, "damping"}})
+    if (on) { n += sep + f; sep = ","; }
+  return n + "]";
 }
+template <class M>
+struct KernelNames {
+  static inline const std::string pairs = with_features<M>("force_pairs"), gather = with_features<M>("force_gather");
+};
 
 // See NeighborList::ahead.
 int lookahead(const NeighborList& nl, int n) {
@@ -63,9 +77,9 @@ DEM_GATHER_FUNCTION void gather_pair_inputs(int k0, int nk, const int* pi, const
 
 // See NeighborList::damping_scale; same expression as the law had.
 void update_damping_scale(const ContactParams& c, const Particles& p, NeighborList& nl) {
-  if (nl.damping_pairs.data() == nl.pair_i.data() && nl.damping_kn == c.kn && nl.damping_rho == p.material.rho)
-    return;
-  if (int(nl.damping_scale.extent(0)) != nl.n_pairs) nl.damping_scale = View1<real>("damping_scale", nl.n_pairs);
+  if (nl.damping_version == nl.version && nl.damping_kn == c.kn && nl.damping_rho == p.material.rho) return;
+  // A new allocation: a copy of the list keeps the values of its own pairs.
+  nl.damping_scale = View1<real>(Kokkos::ViewAllocateWithoutInitializing("damping_scale"), nl.n_pairs);
   auto sc = nl.damping_scale; auto pi = nl.pair_i; auto pj = nl.pair_j; auto r = p.radius;
   const DiskMaterial mat = p.material;
   const real kn = c.kn;
@@ -73,7 +87,7 @@ void update_damping_scale(const ContactParams& c, const Particles& p, NeighborLi
     const real mi = mat.mass(r(pi(k))), mj = mat.mass(r(pj(k)));
     sc(k) = sqrt(kn * (mi * mj / (mi + mj)));
   });
-  nl.damping_pairs = nl.pair_i;
+  nl.damping_version = nl.version;
   nl.damping_kn = c.kn; nl.damping_rho = p.material.rho;
 }
 
@@ -94,7 +108,7 @@ PairSums pair_pass(const ContactParams& c, Particles& p, NeighborList& nl, const
   if (M::damping) update_damping_scale(c, p, nl);
   auto damp_ = nl.damping_scale;
   constexpr int B = kLoopBlock;
-  return block_reduce<PairSums>(kernel_name(M::friction, M::cohesion), (np + B - 1) / B,
+  return block_reduce<PairSums>(KernelNames<M>::pairs.c_str(), (np + B - 1) / B,
                                 KOKKOS_LAMBDA(int blk, PairSums& acc) {
     const int k0 = blk * B, nk = dem::min(B, np - k0), p_n = n;
     real st0[B], st1[B], st2[B], st3[B], fel[B];
@@ -242,7 +256,7 @@ template <class M, class After>
 ForceResult compute(const ContactParams& c, Particles& p, NeighborList& nl, const Cell& cell, real dt,
                     const After& after, real* d2max = nullptr) {
   const PairSums sums = pair_pass<M>(c, p, nl, cell, dt);
-  const GatherSums g = gather_pass<M>("dem::force_gather", p, nl, cell, after);
+  const GatherSums g = gather_pass<M>(KernelNames<M>::gather.c_str(), p, nl, cell, after);
   if (d2max) *d2max = g.d2max;
   return result(sums, g.kinetic, cell);
 }

@@ -9,8 +9,19 @@
 
 namespace dem {
 
+// The terms of the contact law a stage pays for, by name: ModelFlags::all() is the full
+// law, ModelFlags::none() the elastic normal force alone, and each with_X(on) sets one
+// term, as in ModelFlags::none().with_cohesion().with_damping(zeta > 0). Not an aggregate,
+// so that four positional booleans cannot be mistaken for one another.
 struct ModelFlags {
   bool friction = true, cohesion = true, rotation = true, damping = true;
+  ModelFlags() {}  // user-provided: no positional {a, b, c, d}
+  static ModelFlags all() { return {}; }
+  static ModelFlags none() { return all().with_friction(false).with_cohesion(false).with_rotation(false).with_damping(false); }
+  ModelFlags with_friction(bool on = true) const { ModelFlags m = *this; m.friction = on; return m; }
+  ModelFlags with_cohesion(bool on = true) const { ModelFlags m = *this; m.cohesion = on; return m; }
+  ModelFlags with_rotation(bool on = true) const { ModelFlags m = *this; m.rotation = on; return m; }
+  ModelFlags with_damping(bool on = true) const { ModelFlags m = *this; m.damping = on; return m; }
 };
 
 struct ForceResult {

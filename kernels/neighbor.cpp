@@ -118,6 +118,7 @@ void build_neighbors(NeighborList& nl, Particles& p, const Cell& cell, bool sort
   nl.touching = View1<int>("touching", np);
   nl.fij = View2<real>("fij", np);
   nl.ahead = -1;
+  ++nl.version;
   nl.h_ref = cell.h;
   Kokkos::deep_copy(p.s_ref, p.s);
   ++nl.builds;

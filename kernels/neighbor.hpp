@@ -31,11 +31,13 @@ struct NeighborList {
   // sqrt(kn meff) of each pair, for the viscous damping: a function of the radii (fixed
   // between builds: the cutoff depends on them too), the density and the stiffness, so
   // computed once for a list instead of a division and a square root a pair and step.
-  // Valid while damping_pairs is pair_i (the same allocation: a rebuilt or restored list
-  // has a new one) and kn and rho are those it was computed with.
+  // Valid while damping_version is version and kn and rho are those it was computed with.
   View1<real> damping_scale;
-  View1<int> damping_pairs;
+  long damping_version = -1;
   real damping_kn = 0, damping_rho = 0;
+  // Changes whenever the pairs do (a build, a restore from a checkpoint): what caches of
+  // per-pair values (damping_scale) are checked against.
+  long version = 0;
 };
 
 // (Re)builds the list. With sort, particles are first reordered by bin (locality);

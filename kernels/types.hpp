@@ -16,39 +16,6 @@ using MemSpace = ExecSpace::memory_space;
 template <class T> using View1 = Kokkos::View<T*, MemSpace>;
 template <class T> using View2 = Kokkos::View<T* [2], MemSpace>;
 
-// Work items per kernel iteration for the loops that run as blocks: on the host a block of
-// pairs or particles is one loop the compiler vectorises (DEM_SIMD); on a GPU one each.
-constexpr int kLoopBlock = Kokkos::SpaceAccessibility<Kokkos::HostSpace, MemSpace>::accessible ? 64 : 1;
-
-// Plain-pointer access to a View1 / View2, for loops the host compiler is to vectorise:
-// taken as locals inside a kernel, the data pointers stay in registers.
-template <class T> KOKKOS_INLINE_FUNCTION T* raw(const View1<T>& v) { return v.data(); }
-template <class T> struct Raw2 {
-  T* p;
-  int stride;  // between the two components (LayoutLeft); LayoutRight: 1
-  KOKKOS_INLINE_FUNCTION T& operator()(int i, int d) const {
-    if constexpr (std::is_same<typename View2<T>::array_layout, Kokkos::LayoutRight>::value) return p[2 * i + d];
-    else return p[i + stride * d];
-  }
-};
-template <class T> KOKKOS_INLINE_FUNCTION Raw2<T> raw(const View2<T>& v) { return {v.data(), int(v.stride(1))}; }
-
-// f(e, l) for both components d of items i = i0 .. i0 + ni - 1 of View2s laid out like
-// View2 and of the same extent (stride: their Raw2::stride): e is the element's offset
-// from data(), l = 2 (i - i0) + d.
-// For updates that treat the two components alike: with LayoutRight (the host) the block
-// is one contiguous loop, with no shuffling of components in and out of SIMD registers.
-template <class F>
-KOKKOS_INLINE_FUNCTION void for_each_component(int i0, int ni, int stride, F&& f) {
-  if constexpr (std::is_same<View2<real>::array_layout, Kokkos::LayoutRight>::value) {
-    DEM_SIMD
-    for (int l = 0; l < 2 * ni; ++l) f(2 * i0 + l, l);
-  } else {
-    for (int d = 0; d < 2; ++d)
-      for (int q = 0; q < ni; ++q) f(i0 + q + stride * d, 2 * q + d);
-  }
-}
-
 struct Vec2 {
   real x = 0, y = 0;
 };

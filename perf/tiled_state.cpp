@@ -31,7 +31,7 @@ void make_tiled(const std::string& checkpoint, int k, dem::Simulation& sim) {
   sim.cell.h = real(k) * base.cell.h;
   sim.cell.hd = sim.cell.hdd = sim.cell.hddd = dem::Mat2{};
   sim.contact.kn = 1000; sim.contact.kt = 1000; sim.contact.mu = 0.5; sim.contact.f0 = 1; sim.contact.zeta = 0.1;
-  sim.model = {true, true, true, true};
+  sim.model = dem::ModelFlags::all();
   sim.nl.skin = 0.1;
   sim.sort_every = 20;
   // Biaxial control: axial strain rate I = 1e-4, lateral stress sigma0 = 1.

@@ -61,12 +61,16 @@ void Protocol::run(const std::vector<Stage>& stages, Sink& sink) {
 void Protocol::begin(const Stage& st, int index, bool first_init) {
   set_cell_control(st);
   if (st.kind == Kind::Shake) {
-    sim_.model = {false, false, false, false};
+    sim_.model = dem::ModelFlags::none();
     sim_.contact.mu = 0; sim_.contact.f0 = 0; sim_.contact.zeta = 0;
     shake_velocities(st.velocity, seed_ + 1 + uint64_t(index));
     sim_.initialize();
   } else {
-    const dem::ModelFlags m{st.mu > 0, st.cohesion > 0, st.rotation && st.mu > 0, st.zeta > 0};
+    const dem::ModelFlags m = dem::ModelFlags::none()
+                                  .with_friction(st.mu > 0)
+                                  .with_cohesion(st.cohesion > 0)
+                                  .with_rotation(st.rotation && st.mu > 0)
+                                  .with_damping(st.zeta > 0);
     const real mu = real(st.mu), f0 = real(st.cohesion * units_.mean_diameter * units_.sigma0), zeta = real(st.zeta);
     const dem::ModelFlags& o = sim_.model;
     const bool changed = first_init || m.friction != o.friction || m.cohesion != o.cohesion ||

@@ -277,7 +277,7 @@ inline double total_disk_area(const std::vector<Disk>& d) {
 inline Simulation bonded_packing(Integrator scheme = Integrator::Gear) {
   const Mat2 h{12, 0, 0, 12};
   Simulation sim = make_sim(h, grid_disks(12, 12, h, 1.5, 0.2, 0.3, 7));
-  sim.model = {true, true, true, true};
+  sim.model = dem::ModelFlags::all();
   sim.scheme = scheme;
   sim.contact.mu = real(0.5); sim.contact.f0 = real(1); sim.contact.zeta = real(0.1);
   sim.cell.mode[0] = sim.cell.mode[3] = Control::Stress;

@@ -34,7 +34,7 @@ Simulation empty_cell(const Mat2& h, Integrator scheme) {
   d[0] = {0.25 * h.xx + 0.25 * h.xy, 0.25 * h.yx + 0.25 * h.yy, 0.5};
   d[1] = {0.75 * h.xx + 0.75 * h.xy, 0.75 * h.yx + 0.75 * h.yy, 0.5};
   Simulation sim = make_sim(h, d);
-  sim.model = {true, false, true, true};
+  sim.model = dem::ModelFlags::none().with_friction().with_rotation().with_damping();
   sim.scheme = scheme;
   return sim;
 }

@@ -52,7 +52,7 @@ TEST(Cohesion, SettleBreakAndNoRebonding) {
   sim.contact.f0 = 1;
   sim.contact.zeta = 0.3;
   sim.contact.mu = 0.5;
-  sim.model = {true, true, true, true};
+  sim.model = dem::ModelFlags::all();
   sim.initialize();
   ASSERT_EQ(sim.make_contacts_cohesive(), 1);
   sim.initialize();  // accelerations consistent with the bond
@@ -135,7 +135,7 @@ TEST(Cohesion, BondLostWhenMovedApart) {
   Simulation sim = make_sim({20, 0, 0, 20}, d);
   sim.contact.f0 = 1;
   sim.contact.zeta = 0.1;
-  sim.model = {true, true, true, true};
+  sim.model = dem::ModelFlags::all();
   sim.initialize();
   ASSERT_EQ(sim.make_contacts_cohesive(), 1);
   sim.initialize();

@@ -113,7 +113,7 @@ void expect_matches_reference(const Simulation& sim, int min_contacts, const cha
 TEST(Rattlers, RecursiveRemovalOnConstructedCluster) {
   const Mat2 h{20, 0, 0, 20};
   Simulation sim = make_sim(h, hex_cluster_with_tails(), 1000, 0.2);
-  sim.model = {false, false, false, false};
+  sim.model = dem::ModelFlags::none();
   sim.initialize();
   ASSERT_EQ(sim.last.contacts, 6 + 6 + 2 + 1 + 1 + 1);  // spokes, ring, P-R0/R1, P-Q, R3-S, S-T
   for (int m : {2, 3}) expect_matches_reference(sim, m, "hex cluster");
@@ -140,7 +140,7 @@ TEST(Rattlers, RandomPackingMatchesBruteForce) {
   const double scale = std::sqrt(0.55 * h.det() / total_disk_area(d));
   for (auto& x : d) x.r *= scale;
   Simulation sim = make_sim(h, d, 1000, 0.2);
-  sim.model = {false, false, false, false};
+  sim.model = dem::ModelFlags::none();
   sim.sort_every = 1;
   sim.initialize();
   for (int m : {2, 3}) expect_matches_reference(sim, m, "random 300");
@@ -166,7 +166,7 @@ TEST(UnbalancedForce, ExactOnConstructedConfiguration) {
   d[2] = {10, 10 + (2 * r - d2), r};        // C
   d[3] = {10, 10 + (2 * r - d2) + 2 * r + 0.05, r};  // D
   Simulation sim = make_sim({20, 0, 0, 20}, d, 1000, 0.2);
-  sim.model = {false, false, false, false};
+  sim.model = dem::ModelFlags::none();
   sim.initialize();
   ASSERT_EQ(sim.last.contacts, 2);
   const PairState cd = pair_state(sim.nl, sim.p, 2, 3);
@@ -181,7 +181,7 @@ TEST(UnbalancedForce, ExactOnConstructedConfiguration) {
   // Bonded, F0 = 10: each contact force is kn delta - F0 (20 and 30, A-B and B-C), the
   // criterion's denominator stays the elastic force kn delta (30, 40):
   //   |F_B| = sqrt(20^2 + 30^2), unbalanced = (20 + 30 + sqrt(1300)) / 4 / 35.
-  sim.model = {false, true, false, false};
+  sim.model = dem::ModelFlags::none().with_cohesion();
   sim.contact.f0 = 10;
   sim.initialize();
   ASSERT_EQ(sim.make_contacts_cohesive(), 2);

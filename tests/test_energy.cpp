@@ -59,7 +59,7 @@ EnergyRun run_energy(Integrator scheme, double dt_fraction, long steps) {
   const double L = std::sqrt(total_disk_area(d) / 0.85);
   for (auto& x : d) { x.x *= L; x.y *= L; }
   Simulation sim = make_sim({real(L), 0, 0, real(L)}, d);
-  sim.model = {false, false, false, false};
+  sim.model = dem::ModelFlags::none();
   sim.contact.zeta = 0;
   sim.contact.mu = 0;
   sim.scheme = scheme;

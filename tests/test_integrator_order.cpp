@@ -51,7 +51,7 @@ double oscillator_error(Integrator scheme, double T, long n_steps, double* omega
   Simulation sim = make_sim({20, 0, 0, 20}, d, kn);
   sim.contact.f0 = real(kF0);
   sim.contact.zeta = 0;
-  sim.model = {false, true, false, false};
+  sim.model = dem::ModelFlags::none().with_cohesion();
   sim.scheme = scheme;
   sim.initialize();
   EXPECT_EQ(sim.make_contacts_cohesive(), 1);
@@ -120,7 +120,7 @@ TEST(IntegratorOrder, StressControlledCellConstantLoad) {
     d[0] = {3, 3, 0.5};
     d[1] = {12, 14, 0.5};
     Simulation sim = make_sim({20, 0, 0, 22}, d);
-    sim.model = {true, false, true, true};
+    sim.model = dem::ModelFlags::none().with_friction().with_rotation().with_damping();
     sim.scheme = scheme;
     sim.cell.mode[3] = Control::Stress;
     sim.cell.sigma_ext.yy = 1.5;

@@ -103,7 +103,7 @@ Impact run_impact(double zeta, double r1, double r2, Integrator scheme, bool fri
   Simulation sim = make_sim({real(L), 0, 0, real(L)}, d);
   sim.contact.zeta = real(zeta);
   sim.contact.mu = 0.5;
-  sim.model = {friction_rotation, false, friction_rotation, true};
+  sim.model = dem::ModelFlags::none().with_friction(friction_rotation).with_rotation(friction_rotation).with_damping();
   sim.scheme = scheme;
   sim.initialize();
   sim.dt = sim.contact_time() / 200;
@@ -250,7 +250,7 @@ TEST(NormalDashpot, FollowsStiffnessAndDensityWithoutRebuild) {
   d[1] = {8.0 + r1 + r2 - overlap, 10.0, r2, -0.5 * vn, 0, 0};  // approaching along +x
   Simulation sim = make_sim({20, 0, 0, 20}, d);
   sim.contact.zeta = real(zeta);
-  sim.model = {false, false, false, true};
+  sim.model = dem::ModelFlags::none().with_damping();
   sim.initialize();
   for (const auto [kn, rho] : {std::pair{1000.0, 1.0}, std::pair{4000.0, 1.0}, std::pair{4000.0, 2.5}}) {
     sim.contact.kn = real(kn);
@@ -263,6 +263,36 @@ TEST(NormalDashpot, FollowsStiffnessAndDensityWithoutRebuild) {
     ASSERT_TRUE(st.found);
     EXPECT_NEAR(st.force_on_b.x, expected, 1e-9 * expected) << "kn " << kn << ", rho " << rho;
     EXPECT_NEAR(st.force_on_b.y, 0, 1e-12);
+  }
+}
+
+// The per-pair sqrt(kn m_eff) follows the list: after a rebuild with other radii (same
+// pair count, so nothing but the list's version says the cache is stale) the dashpot
+// uses the new reduced mass.
+TEST(NormalDashpot, FollowsTheRadiiThroughARebuild) {
+  const double overlap = 0.01, vn = 0.3, zeta = 0.2, kn = 1000;
+  std::vector<Disk> d(2);
+  d[0] = {8.0, 10.0, 0.375, 0.5 * vn, 0, 0};
+  d[1] = {9.0 - overlap, 10.0, 0.625, -0.5 * vn, 0, 0};
+  Simulation sim = make_sim({20, 0, 0, 20}, d, kn);
+  sim.contact.zeta = real(zeta);
+  sim.model = dem::ModelFlags::none().with_damping();
+  sim.initialize();
+  for (const double r1 : {0.375, 0.5, 0.25}) {
+    const double r2 = 1 - r1;  // the same contact, the mass split otherwise
+    auto rh = Kokkos::create_mirror_view(sim.p.radius);
+    Kokkos::deep_copy(rh, sim.p.radius);
+    for (int i = 0; i < 2; ++i) rh(i) = real(host(sim.p.gid)[size_t(i)] == 0 ? r1 : r2);
+    Kokkos::deep_copy(sim.p.radius, rh);
+    const long version = sim.nl.version;
+    build_neighbors(sim.nl, sim.p, sim.cell, false);
+    EXPECT_NE(sim.nl.version, version);
+    compute_forces(sim.model, sim.contact, sim.p, sim.nl, sim.cell, sim.dt);
+    const double m1 = disk_mass(r1), m2 = disk_mass(r2), meff = m1 * m2 / (m1 + m2);
+    const double expected = kn * overlap + 2 * zeta * std::sqrt(kn * meff) * vn;
+    const PairState st = pair_state(sim.nl, sim.p, 0, 1);
+    ASSERT_TRUE(st.found);
+    EXPECT_NEAR(st.force_on_b.x, expected, 1e-9 * expected) << "r1 " << r1;
   }
 }
 

@@ -34,7 +34,7 @@ Result spin_pair(Integrator scheme) {
   sim.contact.f0 = real(f0);
   sim.contact.mu = real(100);
   sim.contact.zeta = 0;
-  sim.model = {true, true, true, false};
+  sim.model = dem::ModelFlags::none().with_friction().with_cohesion().with_rotation();
   sim.scheme = scheme;
   sim.initialize();
   EXPECT_EQ(sim.make_contacts_cohesive(), 1);

@@ -151,7 +151,7 @@ Simulation packing_chain(const std::vector<double>& kappas, F&& on_level, double
   const double L = std::sqrt(total_disk_area(d) / 0.80);
   for (auto& x : d) { x.x *= L; x.y *= L; }
   Simulation sim = make_sim({real(L), 0, 0, real(L)}, d, 100, 0.1);
-  sim.model = {false, false, false, true};
+  sim.model = dem::ModelFlags::none().with_damping();
   sim.contact.mu = 0; sim.contact.f0 = 0; sim.contact.zeta = real(zeta);
   sim.scheme = Integrator::Gear;
   sim.sort_every = 10;
@@ -376,7 +376,7 @@ PairRun bonded_pair(Integrator scheme, double dt_fraction, long steps, double st
   d[0] = {10, 10, r};
   d[1] = {10 + 2 * r - (delta_eq + a0), 10, r};
   Simulation sim = make_sim({20, 0, 0, 20}, d, kn, 0.1);
-  sim.model = {false, true, false, zeta > 0};
+  sim.model = dem::ModelFlags::none().with_cohesion().with_damping(zeta > 0);
   sim.contact.f0 = real(f0); sim.contact.zeta = real(zeta); sim.contact.mu = 0;
   sim.scheme = scheme;
   sim.initialize();
@@ -642,7 +642,7 @@ TEST_P(CohesionRange, BondedRingBreaksAtF0) {
   }
   const double L = x - 1;  // closes the ring: disk 2 touches disk 0's image
   Simulation sim = make_sim({real(L), 0, 0, 10}, d, kn, 0.1);
-  sim.model = {false, true, false, true};
+  sim.model = dem::ModelFlags::none().with_cohesion().with_damping();
   sim.contact.f0 = real(f0); sim.contact.zeta = real(zeta); sim.contact.mu = 0;
   sim.scheme = Integrator::Gear;
   sim.initialize();
@@ -718,7 +718,7 @@ TEST_P(FrictionRange, StickSlipAtMuTimesNormalForce) {
   for (int i = 0; i < 3; ++i) d[i] = {5, (i + 0.5) * a, r};
   Simulation sim = make_sim({10, 0, 0, real(3 * a)}, d, kn, 0.1);
   sim.contact.kt = real(kt);
-  sim.model = {true, false, false, false};
+  sim.model = dem::ModelFlags::none().with_friction();
   sim.contact.mu = real(mu); sim.contact.zeta = 0;
   sim.scheme = Integrator::Verlet;
   sim.initialize();
@@ -853,7 +853,7 @@ TEST_P(CohesionFrictionPacking, SettlesFiniteAcrossMu) {
       sim.nl = NeighborList();
       sim.nl.skin = base.nl.skin;
     }
-    sim.model = {true, f0 > 0, true, true};
+    sim.model = dem::ModelFlags::none().with_friction().with_cohesion(f0 > 0).with_rotation().with_damping();
     sim.contact.mu = real(mu); sim.contact.f0 = real(f0); sim.contact.zeta = 0.1;
     sim.bonds_broken = 0;
     sim.initialize();
@@ -952,7 +952,7 @@ struct LoadingRun {
 
 LoadingRun biaxial_loading(double inertial_number, double strain) {
   Simulation sim = packing_chain({1e3}, [](double, Simulation&, const SettleResult&) {});
-  sim.model = {true, true, true, true};
+  sim.model = dem::ModelFlags::all();
   sim.contact.mu = 0.5; sim.contact.f0 = 1; sim.contact.zeta = 0.1;
   sim.initialize();
   sim.make_contacts_cohesive();
@@ -1063,7 +1063,7 @@ TEST(LongRun, VerletEnergyBoundedWithoutDriftOverMillionSteps) {
   for (auto& x : d) { x.vx -= px / d.size(); x.vy -= py / d.size(); v2 += x.vx * x.vx + x.vy * x.vy; }
   for (auto& x : d) { x.vx *= 0.05 / std::sqrt(v2 / d.size()); x.vy *= 0.05 / std::sqrt(v2 / d.size()); }
   Simulation sim = make_sim(h, d, 1000, 0.3);
-  sim.model = {false, false, false, false};
+  sim.model = dem::ModelFlags::none();
   sim.contact.zeta = 0; sim.contact.mu = 0;
   sim.scheme = Integrator::Verlet;
   sim.initialize();

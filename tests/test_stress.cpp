@@ -49,7 +49,7 @@ TEST(Stress, RectangularLatticeAnalytic) {
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i) d.push_back({(i + 0.3) * ax, (j + 0.8) * ay, r});
   Built b = build(h, d);
-  const ModelFlags all{true, false, true, true};
+  const ModelFlags all = dem::ModelFlags::none().with_friction().with_rotation().with_damping();
   const ForceResult res = compute_forces(all, b.c, b.p, b.nl, b.cell, 1e-3);
   EXPECT_EQ(res.contacts, 2 * nx * ny);
   expect_mat_near(res.stress_contact, {real(kn * (2 * r - ax) / ay), 0, 0, real(kn * (2 * r - ay) / ax)}, 1e-10);
@@ -78,7 +78,7 @@ TEST(Stress, ShearedLatticeAnalytic) {
       d.push_back({x.x, x.y, r});
     }
   Built b = build(h, d);
-  const ForceResult res = compute_forces({false, false, false, false}, b.c, b.p, b.nl, b.cell, 1e-3);
+  const ForceResult res = compute_forces(dem::ModelFlags::none(), b.c, b.p, b.nl, b.cell, 1e-3);
   EXPECT_EQ(res.contacts, 2 * n * n);
   const double lu = L / n, lv = std::sqrt(1.16) * L / n;
   const double du = 2 * r - lu, dv = 2 * r - lv;
@@ -110,8 +110,8 @@ TEST(Stress, SingleContactAcrossBoundary) {
   const Snapshot sb = snapshot(b.p, h);
   ASSERT_LT(sb.s[1].x, 0.5);  // gid 1 was wrapped to the other side in both directions
   ASSERT_LT(sb.s[1].y, 0.5);
-  const ForceResult rb = compute_forces({false, false, false, false}, b.c, b.p, b.nl, b.cell, 1e-3);
-  const ForceResult rc = compute_forces({false, false, false, false}, c.c, c.p, c.nl, c.cell, 1e-3);
+  const ForceResult rb = compute_forces(dem::ModelFlags::none(), b.c, b.p, b.nl, b.cell, 1e-3);
+  const ForceResult rc = compute_forces(dem::ModelFlags::none(), c.c, c.p, c.nl, c.cell, 1e-3);
   const double f = kn * delta, A = h.det();
   const Mat2 want{real(f * dist * n.x * n.x / A), real(f * dist * n.x * n.y / A),
                   real(f * dist * n.y * n.x / A), real(f * dist * n.y * n.y / A)};
@@ -144,7 +144,7 @@ TEST(Stress, CellRateTermAtBoundaryContact) {
   ASSERT_GT(sn.s[1].x, 0.5);  // wrapped: the unwrapped reduced difference is ~ -1 + ds
   ASSERT_GT(sn.s[1].y, 0.5);
 
-  const ForceResult res = compute_forces({true, false, true, true}, b.c, b.p, b.nl, b.cell, dt);
+  const ForceResult res = compute_forces(dem::ModelFlags::none().with_friction().with_rotation().with_damping(), b.c, b.p, b.nl, b.cell, dt);
   const Vec2 ds = h.inverse() * (dist * n);
   const Vec2 vrel = hd * ds;
   const double m0 = disk_mass(r0), m1 = disk_mass(r1), meff = m0 * m1 / (m0 + m1);
@@ -175,7 +175,7 @@ TEST(Stress, KineticPart) {
   d[1] = {5, 4, 0.4, -1.0, 0.7};
   d[2] = {8, 7, 0.6, 0.1, 0.9};
   Built b = build(h, d);
-  const ForceResult res = compute_forces({true, true, true, true}, b.c, b.p, b.nl, b.cell, 1e-3);
+  const ForceResult res = compute_forces(dem::ModelFlags::all(), b.c, b.p, b.nl, b.cell, 1e-3);
   EXPECT_EQ(res.contacts, 0);
   Mat2 want;
   for (const Disk& x : d) {

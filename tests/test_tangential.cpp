@@ -60,7 +60,7 @@ PairSetup pressed_pair(double angle, double delta, double vt, Vec2 x0 = vec(10, 
 TEST(Tangential, StickThenSlideThenReverse) {
   const double delta = 0.01, w = 0.1, dt = 1e-3;
   PairSetup ps = pressed_pair(0.3, delta, w);
-  const ModelFlags fl{true, false, false, false};
+  const ModelFlags fl = dem::ModelFlags::none().with_friction();
   const double limit = ps.c.mu * ps.c.kn * delta;
   const double inc = ps.c.kt * w * dt;  // |df_t| per call
   double ft_expected = 0;
@@ -99,7 +99,7 @@ TEST(Tangential, StickThenSlideThenReverse) {
 TEST(Tangential, MovingPairStickAndSlide) {
   const double delta = 0.01, w = 0.05, dt = 1e-3;
   PairSetup ps = pressed_pair(-1.1, delta, w);
-  const ModelFlags fl{true, false, false, false};
+  const ModelFlags fl = dem::ModelFlags::none().with_friction();
   double u = 0;  // accumulated tangential displacement: sum of v_t dt along the current t
   for (int k = 1; k <= 200; ++k) {
     const Snapshot sn = snapshot(ps.p, ps.h);
@@ -134,7 +134,7 @@ TEST(Tangential, CoulombLimitOnElasticPartOfCohesiveContact) {
     coh(0) = 1;
     Kokkos::deep_copy(ps.nl.cohesive, coh);
   }
-  const ModelFlags fl{true, true, true, true};
+  const ModelFlags fl = dem::ModelFlags::all();
   ForceResult res;
   for (int k = 0; k < 100; ++k) res = compute_forces(fl, ps.c, ps.p, ps.nl, ps.cell, dt);
   EXPECT_EQ(res.cohesive, 1);
@@ -159,7 +159,7 @@ TEST(Tangential, SpinLoadsSpringAndTorques) {
     w(0) = 0; w(1) = om;
     Kokkos::deep_copy(ps.p.omega, w);
   }
-  const ModelFlags fl{true, false, true, false};
+  const ModelFlags fl = dem::ModelFlags::none().with_friction().with_rotation();
   for (int k = 1; k <= 20; ++k) {
     compute_forces(fl, ps.c, ps.p, ps.nl, ps.cell, dt);
     const double ft = ps.c.kt * om * r1 * dt * k;  // j's contact point slips along -t
@@ -194,7 +194,7 @@ TEST(Tangential, StageWithoutFrictionOrCohesionClearsHistory) {
   d[1] = {5.99, 5.0, 0.5, 0, 0.05};  // pressed (overlap 0.01), sliding past each other
   Simulation sim = make_sim({10, 0, 0, 10}, d);
   sim.contact.mu = 0.5; sim.contact.f0 = 1; sim.contact.zeta = 0;
-  sim.model = {true, true, false, false};
+  sim.model = dem::ModelFlags::none().with_friction().with_cohesion();
   sim.dt = 1e-3;
   sim.initialize();
   ASSERT_EQ(sim.make_contacts_cohesive(), 1);
@@ -204,7 +204,7 @@ TEST(Tangential, StageWithoutFrictionOrCohesionClearsHistory) {
   EXPECT_NE(loaded.ft, 0.0);
   EXPECT_EQ(loaded.cohesive, 1);
 
-  sim.model = {false, false, false, false};
+  sim.model = dem::ModelFlags::none();
   sim.initialize();
   sim.run(5);
   const PairState cleared = pair_state(sim.nl, sim.p, 0, 1);
@@ -213,7 +213,7 @@ TEST(Tangential, StageWithoutFrictionOrCohesionClearsHistory) {
 
   // Back to friction and cohesion: the spring restarts from zero (one step of slip
   // loads it by at most kt |slip|) and the bond does not revive.
-  sim.model = {true, true, false, false};
+  sim.model = dem::ModelFlags::none().with_friction().with_cohesion();
   sim.initialize();
   sim.run(1);
   const PairState restarted = pair_state(sim.nl, sim.p, 0, 1);
@@ -232,7 +232,7 @@ TEST(Tangential, SpringInvariantUnderPairOrder) {
     for (int i = 0; i < 2; ++i) w(i) = gid(i) == 0 ? 0.3 : -0.1;
     Kokkos::deep_copy(ps->p.omega, w);
   }
-  const ModelFlags fl{true, false, true, false};
+  const ModelFlags fl = dem::ModelFlags::none().with_friction().with_rotation();
   for (int k = 0; k < 150; ++k) {
     compute_forces(fl, a.c, a.p, a.nl, a.cell, dt);
     compute_forces(fl, b.c, b.p, b.nl, b.cell, dt);
@@ -298,7 +298,7 @@ class TangentialHistory : public ::testing::Test {
     ContactParams c;
     c.kn = kn; c.kt = 800; c.mu = mu;
     build_neighbors(nl, p, cell, false);
-    const ModelFlags fl{true, false, true, false};
+    const ModelFlags fl = dem::ModelFlags::none().with_friction().with_rotation();
     const Snapshot s0 = snapshot(p, h);
     Run out;
     std::vector<char> reversed(n_pairs, 0), crossed(2 * n_pairs, 0);

@@ -36,7 +36,7 @@ int run(const char* path, long steps) {
   sim.contact.mu = 0.5;
   sim.contact.f0 = 1;
   sim.contact.zeta = 0.1;
-  sim.model = {true, true, true, true};
+  sim.model = dem::ModelFlags::all();
   sim.scheme = Integrator::Gear;
   sim.sort_every = 2;
   sim.nl.skin = 0.02;  // small: the list is rebuilt (and re-sorted) during the run

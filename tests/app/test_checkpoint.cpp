@@ -117,7 +117,7 @@ Simulation nondefault_state(Integrator scheme) {
   const Mat2 h{12, real(0.6), 0, 12};
   Simulation sim = test::make_sim(h, test::grid_disks(12, 12, h, 1.5, 0.2, 0.3, 7));
   sim.p.material.rho = real(1.25);
-  sim.model = {true, true, true, true};
+  sim.model = dem::ModelFlags::all();
   sim.scheme = scheme;
   sim.contact = {real(1000), real(800), real(0.4), real(1.5), real(0.15)};  // kn, kt, mu, F0, zeta
   sim.cell.mode[0] = sim.cell.mode[3] = Control::Stress;
@@ -264,7 +264,7 @@ INSTANTIATE_TEST_SUITE_P(Integrators, CheckpointNonDefault, ::testing::Values(In
 TEST(Checkpoint, EveryModelFlagCombinationRestored) {
   Simulation a = bonded_packing();
   for (int mask = 0; mask < 16; ++mask) {
-    a.model = {(mask & 1) != 0, (mask & 2) != 0, (mask & 4) != 0, (mask & 8) != 0};
+    a.model = dem::ModelFlags::none().with_friction((mask & 1) != 0).with_cohesion((mask & 2) != 0).with_rotation((mask & 4) != 0).with_damping((mask & 8) != 0);
     Records r;
     app::put_simulation(r, a, app::RunFrame{});
     Simulation b;
