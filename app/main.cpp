@@ -24,12 +24,13 @@ int main(int argc, char** argv) {
   CLI::App cli{"dem-biaxial: periodic 2D DEM cell test (a scene's stages: shaking, compression, biaxial, shear, ...)"};
   std::string scene_file, outdir, resume;
   int threads = 0;
-  bool no_figures = false, check = false;
+  bool no_figures = false, check = false, profile = false;
   cli.add_option("scene", scene_file, "Scene file (TOML), documented in docs/scene.md");
   cli.add_option("-o,--output", outdir, "Output folder (default: results/<scene name>)");
   cli.add_option("--resume", resume, "Continue the interrupted run in this output folder from its checkpoint.bin");
   cli.add_option("--threads", threads, "Host threads for the OpenMP backend (default: all cores)")->check(CLI::Range(1, 4096));
   cli.add_flag("--no-figures", no_figures, "Do not draw figures at the end of the run");
+  cli.add_flag("--profile", profile, "Time every kernel: calls, total and mean time, share of the stages' wall time (printed, and profile.csv in the output folder)");
   cli.add_flag("--check", check, "Only read and validate the scene (exit 0 if it is valid, 2 with file:line: key: why if not)");
   CLI11_PARSE(cli, argc, argv);
   if (scene_file.empty() == resume.empty()) {
@@ -64,7 +65,7 @@ int main(int argc, char** argv) {
 #endif
   // Unbound threads unless the user says otherwise: on a shared machine a bound thread
   // waits for its core. libgomp's own default is the same; setting it tells Kokkos so,
-  // which otherwise warns on every run (docs/performance.md).
+  // which otherwise warns on every run.
   setenv("OMP_PROC_BIND", "false", 0);
   std::vector<char*> kargv;
   for (auto& a : kargs) kargv.push_back(a.data());
@@ -76,6 +77,7 @@ int main(int argc, char** argv) {
     app::RunOptions opt;
     opt.outdir = outdir;
     opt.figures = !no_figures;
+    opt.profile = profile;
     opt.resume = checkpoint ? &*checkpoint : nullptr;
     const std::string script = std::string(DEM_SOURCE_DIR) + "/scripts/figures.py";
     if (std::filesystem::exists(script)) opt.figure_script = script;

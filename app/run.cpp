@@ -12,6 +12,7 @@
 
 #include "checkpoint.hpp"
 #include "files.hpp"
+#include "kernel_timer.hpp"
 #include "measures.hpp"
 #include "sample.hpp"
 #include "signals.hpp"
@@ -95,7 +96,10 @@ class Runner : public protocol::Sink {
     for (const Row& r : run_.rows) csv += csv_line(r);
     write_atomic(timeseries_path(), csv);
     last_checkpoint_ = Clock::now();
+    if (opt_.profile) dem::profile::start();
+    const Clock::time_point stepping = Clock::now();
     protocol_.run(sc_.stages, *this);
+    if (opt_.profile) write_profile(std::chrono::duration<double>(Clock::now() - stepping).count());
     finish();
     return 0;
   }
@@ -328,6 +332,18 @@ class Runner : public protocol::Sink {
 
   double wall_seconds() const {
     return wall_before_ + std::chrono::duration<double>(Clock::now() - start_).count();
+  }
+
+  // --profile: each kernel's calls and time over the stages of this process, printed and
+  // written as profile.csv.
+  void write_profile(double wall) {
+    dem::profile::stop();
+    const auto times = dem::profile::kernel_times();
+    const std::string table = dem::profile::table(times, wall);
+    if (tty_) std::fprintf(stderr, "\r\033[K");
+    std::fprintf(stderr, "kernel profile (%.1f s of stages):\n%s", wall, table.c_str());
+    log_ << "kernel profile (" << wall << " s of stages):\n" << table << std::flush;
+    write_atomic(opt_.outdir + "/profile.csv", dem::profile::csv(times, wall));
   }
 
   void finish() {

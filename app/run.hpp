@@ -12,6 +12,7 @@ namespace app {
 struct RunOptions {
   std::string outdir;
   bool figures = true;
+  bool profile = false;       // time every kernel (profile.csv, dem::profile)
   std::string figure_script;  // scripts/figures.py, found next to the executable's source
   std::string python = "python3";  // Debian's /usr/bin/python3 (matplotlib) where present
   const ckpt::Records* resume = nullptr;  // continue from this checkpoint

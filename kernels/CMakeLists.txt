@@ -1,6 +1,6 @@
 add_library(dem_kernels STATIC
   particles.cpp cell.cpp binning.cpp neighbor.cpp force.cpp integrator.cpp
-  diagnostics.cpp simulation.cpp stability.cpp)
+  diagnostics.cpp simulation.cpp stability.cpp kernel_timer.cpp)
 target_include_directories(dem_kernels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dem_kernels PUBLIC Kokkos::kokkos)
 if(DEM_REAL STREQUAL "float")

@@ -4,11 +4,15 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <chrono>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <map>
 #include <memory>
 #include <stdexcept>
 
+#include "kernel_timer.hpp"
 #include "tiled_state.hpp"
 
 namespace {
@@ -73,7 +77,7 @@ BENCHMARK(BM_NeighborBuild)->Apply(sizes);
 template <bool Friction, bool Cohesion, bool Rotation, bool Damping>
 void BM_Force(benchmark::State& st) {
   auto& sim = system(int(st.range(0)));
-  const dem::ModelFlags flags{Friction, Cohesion, Rotation, Damping};
+  const dem::ModelFlags flags = dem::ModelFlags::none().with_friction(Friction).with_cohesion(Cohesion).with_rotation(Rotation).with_damping(Damping);
   for (auto _ : st) {
     // dt = 0: the tangential springs do not drift while the kernel is repeated.
     auto r = dem::compute_forces(flags, sim.contact, sim.p, sim.nl, sim.cell, 0);
@@ -144,9 +148,23 @@ int main(int argc, char** argv) {
     if (std::getenv("DEM_BENCH_LARGE"))
       benchmark::RegisterBenchmark("BM_BiaxialStep", BM_BiaxialStep)->Arg(20)->Arg(40)
           ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(kIterations);
+    // --profile: every kernel the benchmarks launched, with its calls and time.
+    const bool profile = std::find_if(argv + 1, argv + argc, [](const char* a) { return std::strcmp(a, "--profile") == 0; }) != argv + argc;
+    argc = int(std::remove_if(argv + 1, argv + argc, [](const char* a) { return std::strcmp(a, "--profile") == 0; }) - argv);
     benchmark::Initialize(&argc, argv);
-    if (benchmark::ReportUnrecognizedArguments(argc, argv)) rc = 1;
-    else benchmark::RunSpecifiedBenchmarks();
+    if (benchmark::ReportUnrecognizedArguments(argc, argv)) {
+      rc = 1;
+    } else {
+      if (profile) dem::profile::start();
+      const auto t0 = std::chrono::steady_clock::now();
+      benchmark::RunSpecifiedBenchmarks();
+      if (profile) {
+        dem::profile::stop();
+        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        std::printf("kernel profile (%.1f s of benchmarks):\n%s", wall,
+                    dem::profile::table(dem::profile::kernel_times(), wall).c_str());
+      }
+    }
     systems().clear();
   }
   Kokkos::finalize();

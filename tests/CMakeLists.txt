@@ -15,6 +15,7 @@ set(DEM_TEST_SOURCES
   test_rotation.cpp
   test_cell_control.cpp
   test_diagnostics.cpp
+  test_kernel_timer.cpp
 )
 add_executable(dem_physics_tests ${DEM_TEST_SOURCES})
 target_link_libraries(dem_physics_tests PRIVATE dem_kernels GTest::gtest)
