@@ -64,10 +64,14 @@ int analyze_run(const std::string& run_dir, const AnalyzeOptions& opt) {
   const std::string adir = run_dir + "/analysis", vdir = run_dir + "/vtk";
   std::vector<Bond> bonds;
   bool have_bonds = false;
+  long bonded_from = 0;  // the step of iso: the states before it (grid, shaken, ...) have no bonds yet
   if (std::find(labels.begin(), labels.end(), "iso") != labels.end()) {
-    bonds = bonds_of(read_snapshot(run_dir + "/state/iso"));
+    const Snapshot iso = read_snapshot(run_dir + "/state/iso");
+    bonds = bonds_of(iso);
+    bonded_from = iso.step;
     have_bonds = true;
   }
+  const std::vector<Bond> no_bonds;
   std::vector<Pair> ref_pairs;
   Mat2 ref_h = Mat2::Zero();
   // Incremental strain: from the latest state of an earlier step (final may repeat the last snapshot).
@@ -100,9 +104,10 @@ int analyze_run(const std::string& run_dir, const AnalyzeOptions& opt) {
       const Config pc = current_config(prev);
       st.strain_inc = local_strain(pc, cur, find_pairs(pc, radii(prev), opt.gap * d));
     }
-    st.broken = have_bonds ? broken_bonds(bonds, sn) : broken_from_contacts(sn);
+    const std::vector<Bond>& state_bonds = sn.step >= bonded_from ? bonds : no_bonds;
+    st.broken = have_bonds ? broken_bonds(state_bonds, sn) : broken_from_contacts(sn);
     st.contacts = contacts_per_particle(sn);
-    const std::vector<Vec2> bond_where = have_bonds ? bond_midpoints(bonds, sn) : contact_midpoints(sn);
+    const std::vector<Vec2> bond_where = have_bonds ? bond_midpoints(state_bonds, sn) : contact_midpoints(sn);
 
     const std::vector<double> field = opt.field == "eps_q" ? st.strain.eps_q()
                                       : opt.field == "eps_q_inc" ? (st.strain_inc.eps.empty() ? std::vector<double>(size_t(sn.n()), kNan) : st.strain_inc.eps_q())

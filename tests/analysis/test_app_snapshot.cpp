@@ -12,9 +12,12 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <sstream>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -293,6 +296,13 @@ TEST(AnalyzeAppStates, RunFolderEndToEnd) {
     c.i = pr.i; c.j = pr.j; c.cohesive = true; c.xi = iso.p[size_t(pr.i)].x; c.l = ref.branch(pr.i, pr.j, pr.k);
     iso.c.push_back(c);
   }
+  iso.step = 500;
+  // A state before the bonding (the end of the compression): no bond of iso exists yet,
+  // so none is broken there, whatever its contacts.
+  Snapshot pre = iso;
+  pre.label = "compressed";
+  pre.step = 100;
+  for (auto& c : pre.c) c.cohesive = false;
   Snapshot fin = iso;
   fin.label = "final";
   fin.step = 1000;
@@ -313,6 +323,7 @@ TEST(AnalyzeAppStates, RunFolderEndToEnd) {
     fin.c.push_back(k);
   }
   const std::string dir = temp_dir("run");
+  write_app_state(dir + "/state", pre);
   write_app_state(dir + "/state", iso);
   write_app_state(dir + "/state", fin);
   // Every bond touches in iso, so the app wrote all of them; outside the band the strain
@@ -348,6 +359,26 @@ TEST(AnalyzeAppStates, RunFolderEndToEnd) {
   EXPECT_GT(b.at("broken_fraction_inside").get<double>(), 0.9);
   EXPECT_NEAR(s.at("fabric").at("contacts").get<double>(), double(iso.c.size()), 0);
   EXPECT_EQ(s.at("analysis").at("tool").get<std::string>(), "dem-analyze");
+  // states.csv: nothing broken before the bonds exist, the band's bonds at the end.
+  std::map<std::string, std::string> broken_of;
+  {
+    std::istringstream in(read_text(dir + "/analysis/states.csv"));
+    std::string line, header;
+    while (std::getline(in, line) && line.rfind("#", 0) == 0) {}
+    header = line;
+    std::vector<std::string> cols;
+    for (std::stringstream hs(header); std::getline(hs, line, ',');) cols.push_back(line);
+    const size_t at = size_t(std::find(cols.begin(), cols.end(), "broken") - cols.begin());
+    ASSERT_LT(at, cols.size());
+    while (std::getline(in, line)) {
+      std::vector<std::string> v;
+      for (std::stringstream ls(line); std::getline(ls, header, ',');) v.push_back(header);
+      broken_of[v[0]] = v[at];
+    }
+  }
+  EXPECT_EQ(broken_of.at("compressed"), "0");
+  EXPECT_EQ(broken_of.at("iso"), "0");
+  EXPECT_NE(broken_of.at("final"), "0");
   for (const char* f : {"analysis/final/particles.csv", "analysis/final/band_profile.csv", "analysis/states.csv",
                         "analysis/orientation_iso.csv", "vtk/final_particles.vtp", "vtk/final_contacts.vtp",
                         "vtk/series.pvd"})
