@@ -8,8 +8,12 @@ build/*/analysis/dem-analyze under the repository, then PATH), which writes
 RUN_DIR/analysis/ (the fields drawn here), RUN_DIR/vtk/ and merges `bands`,
 `fabric`, `sizes` into RUN_DIR/summary.json; then draws into RUN_DIR/figures/:
 
+  fig3_sample_generation  grid, shaken packing, force chains after compression (states
+                        grid, shaken, compressed, when the scene writes them)
   fig5_sizes_fabric     diameter histogram and contact orientation rose at iso
-  fig6_stress_strain    q/sigma0 and eps_v against eps11, snapshots marked a, b, ...
+  fig6_stress_strain    q/sigma0 and the volumetric strain against eps11: the true area
+                        change 1 - A/A_ref (dashed) and eps11 + eps22 (dotted); snapshots
+                        marked a, b, ... (the paper's a-f for the paper's snapshots)
   stage_curves          every stage after the strain reference against its driven strain
                         (q, eps_v against eps11; |s12| / s22, e against gamma for shear)
   fig6_strain_map       local strain invariant eps_q at the final state
@@ -158,11 +162,22 @@ def states_of(run):
     return [s for _, _, s in sorted(found, key=lambda x: (x[0], x[1]))]
 
 
+# The paper's Fig. 7 panels, the points a to f of its Fig. 6: a the peak, c 3 %, e 6 %, f
+# 8 % (its text); b and d are not named there, taken as 2 % and 4 %.
+PAPER_PANELS = [("a", "peak"), ("b", "eps02.00"), ("c", "eps03.00"), ("d", "eps04.00"), ("e", "eps06.00"),
+                ("f", "eps08.00")]
+
+
 def marked(states):
-    """Biaxial snapshots after iso, one per strain, lettered a, b, ... (paper fig. 6 points)."""
+    """The loading stage's snapshots, one per strain, lettered as the paper's Fig. 6 points
+    when the run has them (PAPER_PANELS), else a, b, ... in order of strain."""
+    by_label = {st.label: st for st in states}
+    if all(lab in by_label for _, lab in PAPER_PANELS):
+        return [(letter, by_label[lab]) for letter, lab in PAPER_PANELS]
+    loading = states[-1].meta.get("stage") if states else None
     out = []
     for st in states:
-        if st.label == "iso":
+        if st.label == "iso" or st.meta.get("stage") != loading:
             continue
         if any(abs(st.eps11 - o.eps11) < 1e-4 for o in out):
             continue
@@ -264,7 +279,9 @@ def widths_for(fel, pts_per_d):
     return np.clip(0.125 * pts_per_d * fel / mean, 0.05, 0.6 * pts_per_d)
 
 
-def draw_chains(ax, st, fig_width_in, window=None):
+def draw_chains(ax, st, fig_width_in, window=None, plain=False):
+    """Force chains, width ~ f_el: grey cohesive, orange cohesion lost (plain: all black,
+    for a state before bonding)."""
     a, b, fel, coh = st.segments()
     if window is not None:
         # Images of every segment near the window (the zoom may straddle a face).
@@ -282,6 +299,9 @@ def draw_chains(ax, st, fig_width_in, window=None):
     w = chain_widths(fel, st.h, fig_width_in) if window is None else \
         widths_for(fel, fig_width_in * 72.0 / (window[1] - window[0]).max())
     seg = np.stack([vh(a), vh(b)], 1)
+    if plain:
+        ax.add_collection(LineCollection(seg, linewidths=w, colors=["black"], capstyle="round"))
+        return
     for sel, col in ((coh, GREY), (~coh, ORANGE)):  # orange on top
         if np.any(sel):
             ax.add_collection(LineCollection(seg[sel], linewidths=w[sel], colors=[col], capstyle="round"))
@@ -371,7 +391,12 @@ def fig6_left(run, marks, save, states=()):
     ax.set_ylabel(r"$(\sigma_{11}-\sigma_{22})/\sigma_0$")
     ax.set_ylim(bottom=0)
     ax2 = ax.twinx()
-    ax2.plot(e11, ev, "b--", lw=1.0, label=r"$\varepsilon_v$")
+    # Both volumetric strains, named: the true area change and the first-order sum.
+    if "epsv_area" in ts:
+        ax2.plot(e11, 100 * ts["epsv_area"][b], "b--", lw=1.0, label=r"$\varepsilon_v = 1 - A/A_0$ (area)")
+        ax2.plot(e11, ev, "b:", lw=0.8, label=r"$\varepsilon_{11} + \varepsilon_{22}$")
+    else:
+        ax2.plot(e11, ev, "b--", lw=1.0, label=r"$\varepsilon_{11} + \varepsilon_{22}$")
     ax2.set_ylabel(r"$\varepsilon_v$ (%) (contraction > 0)", color="b")
     ax2.tick_params(axis="y", colors="b")
     h1, l1 = ax.get_legend_handles_labels()
@@ -473,6 +498,30 @@ def fig7(marks, save):
         axes[k // cols][k % cols].axis("off")
     fig.suptitle("force chains: width ~ $f_{el}$, grey cohesive, orange cohesion lost", fontsize=10)
     save(fig, "fig7_force_chains")
+
+
+def fig3(states, save):
+    """The paper's Fig. 3, when the run wrote its states: (a) the grid, (b) the packing after
+    shaking, (c) force chains at the end of the isotropic compression."""
+    by_label = {st.label: st for st in states}
+    if not all(k in by_label for k in ("grid", "shaken", "compressed")):
+        return
+    w = 4.0
+    fig, axes = plt.subplots(1, 3, figsize=(3 * w, w + 0.5))
+    for ax, lab, title in zip(axes, ("grid", "shaken", "compressed"),
+                              ("(a) grid of particles", "(b) after shaking", "(c) after isotropic compression")):
+        st = by_label[lab]
+        if lab == "compressed":
+            draw_chains(ax, st, w, plain=True)
+        else:
+            p = st.particles
+            x, r, _ = periodic_disks(np.stack([p["x"], p["y"]], 1), p["r"], st.h, 0.0)
+            disks(ax, x, r, colors="0.55")
+        cell_axes(ax, st.h)
+        ax.set_title(title, fontsize=9)
+        ax.set_xticks([]); ax.set_yticks([]); ax.set_xlabel(""); ax.set_ylabel("")
+    fig.suptitle("sample generation and isotropic compression (paper Fig. 3); (c) width ~ $f_{el}$", fontsize=10)
+    save(fig, "fig3_sample_generation")
 
 
 def band_geometry(bands):
@@ -616,6 +665,7 @@ def main(argv=None):
     if not states:
         print(f"figures: {run}: no state/ snapshots", file=sys.stderr)
         return 1
+    fig3(states, save)
     fig5(run, states, save)
     fig7(marks, save)
     target = next((s for s in states if s.label == (a.state or "final")), states[-1])

@@ -1,64 +1,73 @@
-#!/usr/bin/env python3
-"""Markdown table of a run's summary.json against the paper's numbers (SPEC.md) and
-the reproduction targets. Usage: paper_table.py RUN_DIR/summary.json"""
-import json
+#!/usr/bin/python3
+"""The paper's numbers against an ensemble of runs of scenes/paper.toml (a study folder's
+study.csv), each on the same state and axis as the paper's: a Markdown table with the
+ensemble's mean, the 95 % interval of that mean, the 95 % prediction interval of one
+run (mean +- t s sqrt(1 + 1/N): where a single realisation such as the paper's falls), the
+range, and whether the paper's value is inside the prediction interval.
+
+Usage: paper_table.py STUDY_DIR/study.csv
+"""
+import csv
+import math
 import sys
 
-# quantity, path in summary.json (or a tuple of paths: the first present), paper value,
-# allowed deviation (None: no target)
+from scipy import stats
+
+# label, the state it is measured on, study.csv column, paper value (None: not given),
+# scale for printing (100: in %)
 ROWS = [
-    ("void ratio after isotropic compression", ("iso", "e"), 0.20, 0.01),
-    ("coordination after isotropic compression", ("iso", "z"), 4.2, 0.15),
-    ("peak axial strain (%)", ("peak", "eps11"), 0.8, 0.5),
-    ("peak q/sigma0", ("peak", "q_over_s0"), None, None),
-    ("residual onset eps11 (%)", ("residual", "onset_eps11"), 4.0, None),
-    ("residual q/sigma0", ("residual", "q_over_s0"), None, None),
-    ("void ratio at eps11 = 8 %", ("final", "e"), 0.23, 0.015),
-    ("coordination at eps11 = 8 %", ("final", "z"), 3.5, 0.25),
-    ("band angle to the horizontal (deg)", ("bands", "angle_deg"), 40, None),
-    ("band width (<d>)", ("bands", "width_d"), None, None),
-    # The loading stage's own value (stages.biaxial.control.s22_error_max); the run's
-    # control.stress_error_max (every stress-controlled component of every stage driven at a
-    # rate) is the same number when the loading is the only such stage, as in the paper scene.
-    ("lateral stress error during loading, max abs(s22 - 1)",
-     (("stages", "biaxial", "control", "s22_error_max"), ("control", "stress_error_max")), None, 0.01),
+    ("void ratio `e`", "end of the frictionless compression (`compressed`)", "compressed.e", 0.20, 1),
+    ("coordination `z`, rattlers counted", "end of the frictionless compression", "compressed.z", 4.2, 1),
+    ("coordination `z`, rattlers removed", "end of the frictionless compression", "compressed.z_no_rattlers", 4.2, 1),
+    ("void ratio `e`", "after bonding and re-settling with friction (`iso`; not the paper's state)", "iso.e", 0.20, 1),
+    ("coordination `z`, rattlers counted", "after bonding and re-settling (`iso`)", "iso.z", 4.2, 1),
+    ("coordination `z`, rattlers removed", "after bonding and re-settling (`iso`)", "iso.z_no_rattlers", 4.2, 1),
+    ("peak `q / sigma0`", "loading", "peak.q_over_s0", None, 1),
+    ("axial strain at the peak (%)", "loading", "peak.eps11", 0.8, 100),
+    ("onset of the residual state (%)", "loading", "residual.onset_eps11", 4.0, 100),
+    ("residual `q / sigma0`", "loading", "residual.q_over_s0", None, 1),
+    ("void ratio `e`", "`eps11` = 8 %", "final.e", 0.23, 1),
+    ("coordination `z`, rattlers counted", "`eps11` = 8 %", "final.z", 3.5, 1),
+    ("coordination `z`, rattlers removed", "`eps11` = 8 %", "final.z_no_rattlers", 3.5, 1),
+    ("volumetric strain, true area change `1 - A/A0` (%)", "`eps11` = 8 % (dilation < 0)", "final.epsv_area", None, 100),
+    ("volumetric strain `eps11 + eps22` (%)", "`eps11` = 8 %", "final.epsv", None, 100),
+    ("principal band's angle to the horizontal (deg)", "local strain at 8 %", "bands.angle_to_horizontal_deg", 40, 1),
+    ("principal band's angle to the vertical, the loading axis (deg)", "local strain at 8 %",
+     "bands.angle_to_vertical_deg", None, 1),
+    ("bands in the principal family", "local strain at 8 %", "bands.count", 2, 1),
+    ("band width (`<d>`)", "local strain at 8 %", "bands.width_d", None, 1),
 ]
-PERCENT = {("peak", "eps11"), ("residual", "onset_eps11")}
 
 
-def get(s, path):
-    if isinstance(path[0], tuple):
-        return next((v for v in (get(s, p) for p in path) if v is not None), None)
-    for k in path:
-        if not isinstance(s, dict) or k not in s:
-            return None
-        s = s[k]
-    return s
+def fmt(x, scale=1):
+    return "-" if x is None or not math.isfinite(x) else f"{scale * x:.3g}"
 
 
-def main():
-    s = json.load(open(sys.argv[1]))
-    print("| quantity | this run | paper | target | met |")
-    print("| --- | --- | --- | --- | --- |")
-    for name, path, paper, tol in ROWS:
-        v = get(s, path)
-        if v is None:
+def table(path):
+    runs = [r for r in csv.DictReader(open(path)) if r.get("status") == "done"]
+    out = ["| quantity | state | paper | ensemble mean | 95 % interval of the mean | 95 % interval of one run "
+           "| min - max | paper inside one run's interval |", "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for label, state, col, paper, scale in ROWS:
+        x = [float(r[col]) for r in runs if r.get(col) not in (None, "", "nan")]
+        x = [v for v in x if math.isfinite(v)]
+        n = len(x)
+        if n < 2:
+            out.append(f"| {label} | {state} | {fmt(paper)} | (fewer than 2 runs) | | | | |")
             continue
-        if path in PERCENT:
-            v = 100 * v
-        ref = "" if paper is None else f"{paper:g}"
-        if tol is None:
-            target, met = "", ""
-        elif paper is None:
-            target, met = f"< {tol:g}", "yes" if abs(v) < tol else f"no (by {abs(v) - tol:.3g})"
-        else:
-            target = f"+/- {tol:g}"
-            miss = abs(v - paper) - tol
-            met = "yes" if miss <= 0 else f"no (by {miss:.3g})"
-        print(f"| {name} | {v:.4g} | {ref} | {target} | {met} |")
-    print(f"\n{s['particles']} particles, {s['steps']} steps, wall {s['wall_seconds']:.0f} s "
-          f"({s['particle_steps_per_second']:.3g} particle-steps/s), {s['backend']} with {s['threads']} thread(s), {s['real']}.")
+        m = sum(x) / n
+        s = math.sqrt(sum((v - m) ** 2 for v in x) / (n - 1))
+        t = stats.t.ppf(0.975, n - 1)
+        ci, pi = t * s / math.sqrt(n), t * s * math.sqrt(1 + 1 / n)
+        met = "-" if paper is None else ("yes" if abs(paper / scale - m) <= pi else "no")
+        out.append(f"| {label} | {state} | {fmt(paper)} | {fmt(m, scale)} | [{fmt(m - ci, scale)}, {fmt(m + ci, scale)}] "
+                   f"| [{fmt(m - pi, scale)}, {fmt(m + pi, scale)}] | {fmt(min(x), scale)} - {fmt(max(x), scale)} | {met} |")
+    out.append("")
+    out.append(f"N = {len(runs)} runs ({', '.join(r['run'] for r in runs)}).")
+    return "\n".join(out)
 
 
 if __name__ == "__main__":
-    main()
+    if len(sys.argv) != 2:
+        print(__doc__, file=sys.stderr)
+        sys.exit(2)
+    print(table(sys.argv[1]))
