@@ -31,6 +31,18 @@ else()
   find_package(Kokkos REQUIRED)
 endif()
 message(STATUS "dem2d: Kokkos ${Kokkos_VERSION}, devices: ${Kokkos_DEVICES}, real = ${DEM_REAL}")
+# A CUDA build is one on a Kokkos with CUDA, never the host build under another name.
+if(DEM_BACKEND STREQUAL "CUDA" AND NOT DEM_KOKKOS_SOURCE)
+  if(NOT "CUDA" IN_LIST Kokkos_DEVICES)
+    message(FATAL_ERROR "DEM_BACKEND=CUDA, but this Kokkos (${Kokkos_DIR}) has devices ${Kokkos_DEVICES}, no CUDA: "
+                        "give a Kokkos built with Kokkos_ENABLE_CUDA=ON (Kokkos_ROOT) or a source tree (DEM_KOKKOS_SOURCE)")
+  endif()
+  # Kokkos 3.x makes device lambdas an option (always on from 4.0).
+  if(Kokkos_VERSION VERSION_LESS 4.0 AND NOT "CUDA_LAMBDA" IN_LIST Kokkos_OPTIONS AND NOT Kokkos_ENABLE_CUDA_LAMBDA)
+    message(FATAL_ERROR "this Kokkos has CUDA without device lambdas: rebuild it with Kokkos_ENABLE_CUDA_LAMBDA=ON")
+  endif()
+  message(STATUS "dem2d: CUDA build for Kokkos architecture(s) ${Kokkos_ARCH}")
+endif()
 
 # Host (CPU) builds: code for this machine's CPU by default, and the flags that let the
 # compiler vectorise the pair loop (DEM_SIMD) without changing any result: no

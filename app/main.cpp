@@ -10,15 +10,12 @@
 
 #include <CLI/CLI.hpp>
 
+#include "build_info.hpp"
 #include "checkpoint.hpp"
 #include "run.hpp"
 #include "scene.hpp"
 #include "signals.hpp"
 #include "types.hpp"
-
-#ifndef DEM_SOURCE_DIR
-#define DEM_SOURCE_DIR "."
-#endif
 
 int main(int argc, char** argv) {
   CLI::App cli{"dem-biaxial: periodic 2D DEM cell test (a scene's stages: shaking, compression, biaxial, shear, ...)"};

@@ -2,14 +2,8 @@
 
 #include <sstream>
 
+#include "build_info.hpp"
 #include "scene_doc.hpp"
-
-#ifndef DEM_VERSION
-#define DEM_VERSION "unknown"
-#endif
-#ifndef DEM_BUILD
-#define DEM_BUILD "unknown"
-#endif
 
 namespace app {
 
