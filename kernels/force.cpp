@@ -50,7 +50,7 @@ int lookahead(const NeighborList& nl, int n) {
     const int dj = pj(k) - pi(k);
     if (dj <= n / 2) m = dem::max(m, dj);
   }, Kokkos::Max<int>(d));
-  return d;
+  return dem::max(d, 0);  // the reducer starts from INT_MIN: no such pair, no lookahead
 }
 
 // A block's pair inputs from their two particles, for the contact law's SIMD loop to read

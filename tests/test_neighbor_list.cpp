@@ -276,6 +276,21 @@ TEST(NeighborListSkin, DilutePairsAcrossBinEdges) {
   EXPECT_EQ(cases, 20);
 }
 
+// The pair pass's lookahead (how far past the first members it prefetches second ones)
+// counts the pairs that do not wrap around the index range (j - i <= n/2); with none of
+// them it is 0, not the Max reducer's INT_MIN (a prefetch address that overflowed).
+TEST(NeighborListSkin, LookaheadWithOnlyWrappingPairsIsZero) {
+  const Mat2 h{20, 0, 0, 20};
+  // Three disks, local order as given: only 0 and 2 touch, j - i = 2 > 3 / 2.
+  Simulation sim = make_sim(h, {{1.0, 5.0, 0.6}, {10.0, 15.0, 0.6}, {2.0, 5.0, 0.6}});
+  sim.model = dem::ModelFlags::none();
+  build_neighbors(sim.nl, sim.p, sim.cell, false);
+  ASSERT_EQ(sim.nl.n_pairs, 1);
+  ASSERT_EQ(host(sim.nl.pair_j)[0] - host(sim.nl.pair_i)[0], 2);
+  compute_forces(sim.model, sim.contact, sim.p, sim.nl, sim.cell, real(1e-3));
+  EXPECT_EQ(sim.nl.ahead, 0);
+}
+
 // A cell too small for the cutoff is refused rather than producing a wrong list.
 TEST(NeighborListSkin, RejectsCellBelowTwiceTheCutoff) {
   std::vector<Disk> d = random_disks(10, {2.5, 0, 0, 2.5}, 5.0 / 3.0, 3);
