@@ -339,10 +339,9 @@ class Runner : public protocol::Sink {
   void write_profile(double wall) {
     dem::profile::stop();
     const auto times = dem::profile::kernel_times();
-    const std::string table = dem::profile::table(times, wall);
-    if (tty_) std::fprintf(stderr, "\r\033[K");
-    std::fprintf(stderr, "kernel profile (%.1f s of stages):\n%s", wall, table.c_str());
-    log_ << "kernel profile (" << wall << " s of stages):\n" << table << std::flush;
+    std::string table = dem::profile::table(times, wall);
+    table.pop_back();  // log() ends the line
+    log(fmt::format("kernel profile ({:.1f} s of stages):\n{}", wall, table));
     write_atomic(opt_.outdir + "/profile.csv", dem::profile::csv(times, wall));
   }
 

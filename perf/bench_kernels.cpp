@@ -149,8 +149,10 @@ int main(int argc, char** argv) {
       benchmark::RegisterBenchmark("BM_BiaxialStep", BM_BiaxialStep)->Arg(20)->Arg(40)
           ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(kIterations);
     // --profile: every kernel the benchmarks launched, with its calls and time.
-    const bool profile = std::find_if(argv + 1, argv + argc, [](const char* a) { return std::strcmp(a, "--profile") == 0; }) != argv + argc;
-    argc = int(std::remove_if(argv + 1, argv + argc, [](const char* a) { return std::strcmp(a, "--profile") == 0; }) - argv);
+    const auto is_profile = [](const char* a) { return std::strcmp(a, "--profile") == 0; };
+    const int given = argc;
+    argc = int(std::remove_if(argv + 1, argv + argc, is_profile) - argv);
+    const bool profile = argc < given;
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv)) {
       rc = 1;
