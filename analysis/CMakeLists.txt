@@ -1,10 +1,14 @@
 # Analysis of dem-biaxial run folders (host C++, no Kokkos): displacement fluctuation,
 # local strain, shear bands, fabric, broken bonds, VTK export. docs/analysis.md.
-find_package(Eigen3 REQUIRED NO_MODULE)
-find_package(tomlplusplus REQUIRED)
-find_package(fmt REQUIRED)
-find_package(CLI11 REQUIRED)
-find_package(nlohmann_json 3 REQUIRED)  # Debian nlohmann-json3-dev (header only)
+find_package(Eigen3 QUIET NO_MODULE)
+find_package(tomlplusplus QUIET)
+find_package(fmt QUIET)
+find_package(CLI11 QUIET)
+find_package(nlohmann_json 3 QUIET)  # Debian nlohmann-json3-dev (header only)
+if(NOT (Eigen3_FOUND AND tomlplusplus_FOUND AND fmt_FOUND AND CLI11_FOUND AND nlohmann_json_FOUND))
+  message(STATUS "dem2d: Eigen, toml++, fmt, CLI11 or nlohmann-json missing: the analysis is not built")
+  return()
+endif()
 
 add_library(dem_analysis STATIC
   files.cpp

@@ -6,7 +6,13 @@ target_link_libraries(dem_checkpoint PUBLIC dem_kernels dem_run_state)
 # The state snapshot format, its reader and its meta.toml (no Kokkos): the app and the
 # analysis both read states through it, so it is built with or without the app. The
 # particle-size table (format/size_table) is a CSV read beside it, equally Kokkos-free.
-find_package(tomlplusplus REQUIRED)
+# An offline GPU machine may lack toml++, CLI11 and fmt: it then builds the kernels,
+# checkpoints and the GPU check's programs (perf/gpu/run.sh) without the app.
+find_package(tomlplusplus QUIET)
+if(NOT tomlplusplus_FOUND)
+  message(STATUS "dem2d: no toml++: state files, the app and the analysis are not built")
+  return()
+endif()
 add_library(dem_state_files STATIC format/state_files.cpp format/size_table.cpp)
 dem_host_only(format/state_files.cpp format/size_table.cpp)
 target_include_directories(dem_state_files PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/format)
@@ -16,8 +22,12 @@ if(NOT DEM_BUILD_APP)
   return()
 endif()
 
-find_package(CLI11 REQUIRED)
-find_package(fmt REQUIRED)
+find_package(CLI11 QUIET)
+find_package(fmt QUIET)
+if(NOT CLI11_FOUND OR NOT fmt_FOUND OR NOT TARGET dem_protocol)
+  message(STATUS "dem2d: no CLI11 or fmt: the app is not built")
+  return()
+endif()
 add_library(dem_app STATIC scene.cpp summary.cpp state.cpp signals.cpp results.cpp run.cpp)
 # toml++ is used only in these files, which include no Kokkos: under nvcc_wrapper (CUDA
 # builds) they are compiled by the host compiler alone, since nvcc cannot parse toml++.

@@ -1,66 +1,3 @@
-find_package(GTest REQUIRED)
-include(GoogleTest)
-
-# Physics tests: each checks a number against physics (an analytic result, a
-# conservation law or a brute-force reference), never against recorded output.
-set(DEM_TEST_SOURCES
-  main.cpp
-  test_normal_impact.cpp
-  test_tangential.cpp
-  test_cohesion.cpp
-  test_neighbor_list.cpp
-  test_stress.cpp
-  test_integrator_order.cpp
-  test_block_reduce.cpp
-  test_rotation.cpp
-  test_cell_control.cpp
-  test_diagnostics.cpp
-  test_kernel_timer.cpp
-)
-add_executable(dem_physics_tests ${DEM_TEST_SOURCES})
-target_link_libraries(dem_physics_tests PRIVATE dem_kernels GTest::gtest)
-# OMP_WAIT_POLICY=passive: the kernels of one step are tiny, and with the default
-# (active) policy a spinning OpenMP worker on a shared 2-core machine slows the tests
-# down by one to two orders of magnitude whenever another process holds a core.
-# (gtest_discover_tests flattens a multi-entry ENVIRONMENT list, so the second
-# variable is set by running each test through "cmake -E env", the executor that
-# gtest_discover_tests takes from CROSSCOMPILING_EMULATOR.)
-set_target_properties(dem_physics_tests PROPERTIES
-  CROSSCOMPILING_EMULATOR "${CMAKE_COMMAND};-E;env;OMP_WAIT_POLICY=passive")
-gtest_discover_tests(dem_physics_tests
-  DISCOVERY_TIMEOUT 60
-  NO_PRETTY_VALUES
-  PROPERTIES ENVIRONMENT "OMP_PROC_BIND=false")
-
-# Long conservation runs (1e5 steps of a 196-disk packing). Their cost is a dozen tiny
-# kernels per step, so a second OpenMP thread only adds barrier waits, and on a busy
-# 2-core machine those waits make the run 10-100 times slower. They run on one
-# thread; thread-count independence of the kernels is checked separately
-# (trajectory_omp_1_vs_2_threads) and by every other test, which runs on the
-# inherited OMP_NUM_THREADS.
-add_executable(dem_conservation_tests main.cpp test_energy.cpp)
-target_link_libraries(dem_conservation_tests PRIVATE dem_kernels GTest::gtest)
-set_target_properties(dem_conservation_tests PROPERTIES
-  CROSSCOMPILING_EMULATOR "${CMAKE_COMMAND};-E;env;OMP_NUM_THREADS=1")
-gtest_discover_tests(dem_conservation_tests
-  DISCOVERY_TIMEOUT 60
-  PROPERTIES ENVIRONMENT "OMP_PROC_BIND=false" TIMEOUT 120)
-
-# Stability at the extremes (test_stability.cpp): stiffness number, time step near the
-# integrators' limits, size ratio, cohesion and friction ranges, fast and slow loading,
-# a long undamped run. Systems of 2 to 64 disks: like the conservation runs, one thread
-# (a second one only adds barrier waits to kernels this small).
-# They settle and load through the protocol's stage functions (needs fmt).
-if(TARGET dem_protocol)
-  add_executable(dem_stability_tests main.cpp test_stability.cpp)
-  target_link_libraries(dem_stability_tests PRIVATE dem_protocol GTest::gtest)
-  set_target_properties(dem_stability_tests PROPERTIES
-    CROSSCOMPILING_EMULATOR "${CMAKE_COMMAND};-E;env;OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
-  gtest_discover_tests(dem_stability_tests
-    DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT "OMP_PROC_BIND=false" TIMEOUT 120)
-endif()
-
 # Fixed, seeded scenario that dumps its final state, and the comparison tool.
 add_executable(dem_trajectory trajectory_dump.cpp)
 target_link_libraries(dem_trajectory PRIVATE dem_kernels)
@@ -149,6 +86,90 @@ if(DEM_FLOAT_BUILD_DIR)
   set_tests_properties(trajectory_float_vs_double PROPERTIES
     ENVIRONMENT "OMP_WAIT_POLICY=passive" TIMEOUT 120)
 endif()
+
+# GoogleTest: the installed package, else its source tree (DEM_GTEST_SOURCE: Debian's
+# /usr/src/googletest, carried to an offline GPU machine by perf/gpu/inputs.sh); with
+# neither, only the trajectory programs are built.
+set(DEM_GTEST_SOURCE "" CACHE PATH "GoogleTest source tree, used when no GTest package is found")
+find_package(GTest QUIET)
+if(NOT GTest_FOUND AND DEM_GTEST_SOURCE)
+  set(INSTALL_GTEST OFF CACHE BOOL "")
+  set(BUILD_GMOCK OFF CACHE BOOL "")
+  add_subdirectory(${DEM_GTEST_SOURCE} ${CMAKE_BINARY_DIR}/googletest EXCLUDE_FROM_ALL)
+  if(CMAKE_CXX_COMPILER MATCHES "nvcc_wrapper")
+    target_compile_options(gtest PRIVATE --host-only)
+    target_compile_options(gtest_main PRIVATE --host-only)
+  endif()
+  add_library(GTest::gtest ALIAS gtest)
+  add_library(GTest::gtest_main ALIAS gtest_main)
+  set(GTest_FOUND TRUE)
+endif()
+include(GoogleTest)
+if(NOT GTest_FOUND)
+  message(STATUS "dem2d: no GoogleTest: only the trajectory programs and their tests are built")
+  return()
+endif()
+
+# Physics tests: each checks a number against physics (an analytic result, a
+# conservation law or a brute-force reference), never against recorded output.
+set(DEM_TEST_SOURCES
+  main.cpp
+  test_normal_impact.cpp
+  test_tangential.cpp
+  test_cohesion.cpp
+  test_neighbor_list.cpp
+  test_stress.cpp
+  test_integrator_order.cpp
+  test_block_reduce.cpp
+  test_rotation.cpp
+  test_cell_control.cpp
+  test_diagnostics.cpp
+  test_kernel_timer.cpp
+)
+add_executable(dem_physics_tests ${DEM_TEST_SOURCES})
+target_link_libraries(dem_physics_tests PRIVATE dem_kernels GTest::gtest)
+# OMP_WAIT_POLICY=passive: the kernels of one step are tiny, and with the default
+# (active) policy a spinning OpenMP worker on a shared 2-core machine slows the tests
+# down by one to two orders of magnitude whenever another process holds a core.
+# (gtest_discover_tests flattens a multi-entry ENVIRONMENT list, so the second
+# variable is set by running each test through "cmake -E env", the executor that
+# gtest_discover_tests takes from CROSSCOMPILING_EMULATOR.)
+set_target_properties(dem_physics_tests PROPERTIES
+  CROSSCOMPILING_EMULATOR "${CMAKE_COMMAND};-E;env;OMP_WAIT_POLICY=passive")
+gtest_discover_tests(dem_physics_tests
+  DISCOVERY_TIMEOUT 60
+  NO_PRETTY_VALUES
+  PROPERTIES ENVIRONMENT "OMP_PROC_BIND=false")
+
+# Long conservation runs (1e5 steps of a 196-disk packing). Their cost is a dozen tiny
+# kernels per step, so a second OpenMP thread only adds barrier waits, and on a busy
+# 2-core machine those waits make the run 10-100 times slower. They run on one
+# thread; thread-count independence of the kernels is checked separately
+# (trajectory_omp_1_vs_2_threads) and by every other test, which runs on the
+# inherited OMP_NUM_THREADS.
+add_executable(dem_conservation_tests main.cpp test_energy.cpp)
+target_link_libraries(dem_conservation_tests PRIVATE dem_kernels GTest::gtest)
+set_target_properties(dem_conservation_tests PROPERTIES
+  CROSSCOMPILING_EMULATOR "${CMAKE_COMMAND};-E;env;OMP_NUM_THREADS=1")
+gtest_discover_tests(dem_conservation_tests
+  DISCOVERY_TIMEOUT 60
+  PROPERTIES ENVIRONMENT "OMP_PROC_BIND=false" TIMEOUT 120)
+
+# Stability at the extremes (test_stability.cpp): stiffness number, time step near the
+# integrators' limits, size ratio, cohesion and friction ranges, fast and slow loading,
+# a long undamped run. Systems of 2 to 64 disks: like the conservation runs, one thread
+# (a second one only adds barrier waits to kernels this small).
+# They settle and load through the protocol's stage functions (needs fmt).
+if(TARGET dem_protocol)
+  add_executable(dem_stability_tests main.cpp test_stability.cpp)
+  target_link_libraries(dem_stability_tests PRIVATE dem_protocol GTest::gtest)
+  set_target_properties(dem_stability_tests PROPERTIES
+    CROSSCOMPILING_EMULATOR "${CMAKE_COMMAND};-E;env;OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
+  gtest_discover_tests(dem_stability_tests
+    DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "OMP_PROC_BIND=false" TIMEOUT 120)
+endif()
+
 
 # Test directories of other parts of the project (present in some checkouts).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/analysis/CMakeLists.txt AND TARGET dem_analysis)

@@ -1,0 +1,95 @@
+// dem-step-rate CHECKPOINT K...: the whole biaxial step of BM_BiaxialStep (the dense
+// state of CHECKPOINT tiled k x k) timed without Google Benchmark, for machines that
+// lack it (the offline GPU check, perf/gpu/run.sh). Per k: particles, the median
+// particle-steps/s of five windows of DEM_STEP_RATE_STEPS / 5 steps (default 1000 in
+// all, BM_BiaxialStep's window) with their range, steps per neighbour build, and the
+// peak of the memory allocated in each Kokkos memory space while the system lived.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "tiled_state.hpp"
+
+namespace {
+
+namespace KT = Kokkos::Tools::Experimental;
+
+// Bytes allocated per memory space, now and at the peak, from Kokkos's allocation events.
+struct Memory {
+  std::map<std::string, long long> now, peak;
+} g_mem;
+std::map<const void*, std::pair<std::string, long long>> g_live;
+
+void on_alloc(Kokkos::Profiling::SpaceHandle h, const char*, const void* ptr, uint64_t size) {
+  const std::string space = h.name;
+  g_live[ptr] = {space, (long long)size};
+  g_mem.peak[space] = std::max(g_mem.peak[space], g_mem.now[space] += (long long)size);
+}
+void on_free(Kokkos::Profiling::SpaceHandle, const char*, const void* ptr, uint64_t) {
+  const auto it = g_live.find(ptr);
+  if (it == g_live.end()) return;  // allocated before the meter started
+  g_mem.now[it->second.first] -= it->second.second;
+  g_live.erase(it);
+}
+
+std::string peaks() {
+  std::string s;
+  char b[96];
+  for (const auto& [space, bytes] : g_mem.peak) {
+    std::snprintf(b, sizeof b, "%s%s %.1f MiB", s.empty() ? "" : ", ", space.c_str(), double(bytes) / 1048576.0);
+    s += b;
+  }
+  return s;
+}
+
+void rate(const std::string& checkpoint, int k, long steps) {
+  g_mem.peak = g_mem.now;  // this size's peak, over what is still allocated
+  dem::Simulation sim;
+  perf::make_tiled(checkpoint, k, sim);
+  sim.run(50);  // settle the list and the history, as BM_BiaxialStep
+  Kokkos::fence();
+  const int windows = 5, builds0 = sim.nl.builds;
+  const long per = std::max(1L, steps / windows);
+  std::vector<double> r;
+  for (int w = 0; w < windows; ++w) {
+    const auto t0 = std::chrono::steady_clock::now();
+    sim.run(per);
+    Kokkos::fence();
+    r.push_back(double(sim.p.n) * double(per) / std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  std::sort(r.begin(), r.end());
+  const int builds = sim.nl.builds - builds0;
+  const std::string per_build = builds > 0 ? std::to_string(long(per * windows / builds)) + " steps per neighbour build"
+                                           : "no neighbour build";
+  std::printf("k %d: %d disks, %ld steps, %.4g particle-steps/s (windows %.4g-%.4g), %s; peak memory: %s\n", k,
+              sim.p.n, per * windows, r[windows / 2], r.front(), r.back(), per_build.c_str(), peaks().c_str());
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Kokkos::initialize(argc, argv);
+  int rc = 0;
+  if (argc < 3) {
+    std::fprintf(stderr, "usage: dem-step-rate CHECKPOINT K... (perf/state.sh makes the checkpoint)\n");
+    rc = 2;
+  } else {
+    KT::set_allocate_data_callback(on_alloc);
+    KT::set_deallocate_data_callback(on_free);
+    const char* s = std::getenv("DEM_STEP_RATE_STEPS");
+    const long steps = s ? std::atol(s) : 1000;
+    try {
+      for (int a = 2; a < argc; ++a) rate(argv[1], std::atoi(argv[a]), steps);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "dem-step-rate: %s\n", e.what());
+      rc = 1;
+    }
+  }
+  Kokkos::finalize();
+  return rc;
+}
