@@ -182,8 +182,8 @@ void get_simulation(const Records& r, dem::Simulation& out, RunFrame& frame_out)
   nl.pair_i = to_view<View1<int>>(pi, "pair_i", np);
   nl.pair_j = to_view<View1<int>>(pj, "pair_j", np);
   nl.t_pairs = to_view<View1<int>>(tp, "t_pairs", np);
-  nl.ft = get_view<View1<real>>(r, "nl.ft", np); nl.cohesive = get_view<View1<int>>(r, "nl.cohesive", np);
-  nl.touching = get_view<View1<int>>(r, "nl.touching", np); nl.fij = get_view<View2<real>>(r, "nl.fij", np);
+  nl.ft = get_view<View1<dem::creal>>(r, "nl.ft", np); nl.cohesive = get_view<View1<int>>(r, "nl.cohesive", np);
+  nl.touching = get_view<View1<int>>(r, "nl.touching", np); nl.fij = get_view<View2<dem::creal>>(r, "nl.fij", np);
   ++nl.version;  // new pairs: per-pair caches are stale
 
   auto& c = sim.cell;

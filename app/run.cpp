@@ -354,7 +354,7 @@ class Runner : public protocol::Sink {
                            {"particle_steps_per_second", wall > 0 ? double(sim_.steps) * sim_.p.n / wall : 0.0},
                            {"backend", std::string(dem::ExecSpace::name())},
                            {"threads", int64_t(dem::ExecSpace().concurrency())},
-                           {"real", std::string(sizeof(real) == 8 ? "double" : "float")},
+                           {"real", std::string(sizeof(real) == 4 ? "float" : sizeof(dem::creal) == 4 ? "mixed" : "double")},
                            {"scene_file", sc_.file}});
     write_atomic(opt_.outdir + "/summary.json", summary_json(sum, sc_));
     log(fmt::format("done: {} steps, {:.1f} s wall, {:.3g} particle-steps/s; results in {}", sim_.steps, wall,

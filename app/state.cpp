@@ -157,7 +157,7 @@ void read_state(const std::string& dir, dem::Simulation& sim, RunFrame& frame) {
     long gi = gid(pi(k)), gj = gid(pj(k));
     if (gi > gj) std::swap(gi, gj);
     auto it = hist.find(gi * n + gj);
-    ft(k) = it == hist.end() ? 0 : real(it->second.first);
+    ft(k) = it == hist.end() ? 0 : dem::creal(it->second.first);
     coh(k) = it == hist.end() ? 0 : it->second.second;
   }
   Kokkos::deep_copy(sim.nl.ft, ft);

@@ -28,9 +28,9 @@ struct PairKinematics {
 };
 
 struct PairForce {
-  Vec2 f;        // force on j (the force on i is -f)
-  real ft = 0;   // updated tangential spring
-  real fel = 0;  // elastic normal force kn delta
+  Vec2c f;        // force on j (the force on i is -f)
+  creal ft = 0;   // updated tangential spring
+  creal fel = 0;  // elastic normal force kn delta
   bool touching = false;
   bool cohesive = false;
 };
@@ -38,35 +38,38 @@ struct PairForce {
 // r: sum of radii; damping_scale: sqrt(kn meff), meff the reduced mass; ft, cohesive:
 // history at the start of the step.
 // Written without branches (selects only), so that a SIMD loop over pairs can inline
-// it; an open pair (delta < 0 or d = 0) gets the all-zero result.
+// it; an open pair (delta < 0 or d = 0) gets the all-zero result. The geometry (length,
+// overlap, normal) in real: the overlap is a small difference of two lengths; the law in
+// creal (float in the mixed build).
 template <class M>
 KOKKOS_INLINE_FUNCTION PairForce contact_force(const ContactParams& c, const PairKinematics k, real rsum,
-                                               real damping_scale, real ft, bool cohesive, real dt) {
+                                               creal damping_scale, creal ft, bool cohesive, real dt) {
   PairForce out;
   const real d = norm(k.l);
   const real delta = rsum - d;
   const bool touching = !(delta < 0) & !(d == 0);  // open: any bond is lost, the spring is reset
   const bool bonded = M::cohesion & cohesive;
-  const Vec2 n = (real(1) / (touching ? d : real(1))) * k.l;
-  const real fel = c.kn * delta;
-  real fn = fel;
-  if (M::cohesion) fn = bonded ? fn - c.f0 : fn;
-  if (M::damping) fn -= real(2) * c.zeta * damping_scale * dot(k.ldot, n);
-  Vec2 f = fn * n;
+  const Vec2c n = to<creal>((real(1) / (touching ? d : real(1))) * k.l);
+  const Vec2c ldot = to<creal>(k.ldot);
+  const creal fel = creal(c.kn) * creal(delta);
+  creal fn = fel;
+  if (M::cohesion) fn = bonded ? fn - creal(c.f0) : fn;
+  if (M::damping) fn -= creal(2) * creal(c.zeta) * damping_scale * dot(ldot, n);
+  Vec2c f = fn * n;
   if (M::friction) {
-    const Vec2 t = perp(n);
-    real vt = dot(k.ldot, t);
-    if (M::rotation) vt -= k.wr;
-    real fs = ft - c.kt * vt * dt;
-    const real limit = c.mu * fel;
+    const Vec2c t = perp(n);
+    creal vt = dot(ldot, t);
+    if (M::rotation) vt -= creal(k.wr);
+    creal fs = ft - creal(c.kt) * vt * creal(dt);
+    const creal limit = creal(c.mu) * fel;
     fs = fs > limit ? limit : fs;
     fs = fs < -limit ? -limit : fs;
-    out.ft = touching ? fs : real(0);
+    out.ft = touching ? fs : creal(0);
     f = fn * n + fs * t;
   }
-  out.f.x = touching ? f.x : real(0);
-  out.f.y = touching ? f.y : real(0);
-  out.fel = touching ? fel : real(0);
+  out.f.x = touching ? f.x : creal(0);
+  out.f.y = touching ? f.y : creal(0);
+  out.fel = touching ? fel : creal(0);
   out.touching = touching;
   out.cohesive = touching & bonded;
   return out;

@@ -79,13 +79,13 @@ DEM_GATHER_FUNCTION void gather_pair_inputs(int k0, int nk, const int* pi, const
 void update_damping_scale(const ContactParams& c, const Particles& p, NeighborList& nl) {
   if (nl.damping_version == nl.version && nl.damping_kn == c.kn && nl.damping_rho == p.material.rho) return;
   // A new allocation: a copy of the list keeps the values of its own pairs.
-  nl.damping_scale = View1<real>(Kokkos::ViewAllocateWithoutInitializing("damping_scale"), nl.n_pairs);
+  nl.damping_scale = View1<creal>(Kokkos::ViewAllocateWithoutInitializing("damping_scale"), nl.n_pairs);
   auto sc = nl.damping_scale; auto pi = nl.pair_i; auto pj = nl.pair_j; auto r = p.radius;
   const DiskMaterial mat = p.material;
   const real kn = c.kn;
   Kokkos::parallel_for("dem::damping_scale", Kokkos::RangePolicy<ExecSpace>(0, nl.n_pairs), KOKKOS_LAMBDA(int k) {
     const real mi = mat.mass(r(pi(k))), mj = mat.mass(r(pj(k)));
-    sc(k) = sqrt(kn * (mi * mj / (mi + mj)));
+    sc(k) = creal(sqrt(kn * (mi * mj / (mi + mj))));
   });
   nl.damping_version = nl.version;
   nl.damping_kn = c.kn; nl.damping_rho = p.material.rho;
@@ -113,11 +113,12 @@ PairSums pair_pass(const ContactParams& c, Particles& p, NeighborList& nl, const
     const int k0 = blk * B, nk = dem::min(B, np - k0), p_n = n;
     real st0[B], st1[B], st2[B], st3[B], fel[B];
     int flags[B];  // bit 0: touching, 1: cohesive, 2: bond broken
-    const auto s = raw(s_), v = raw(v_), fij = raw(fij_);
+    const auto s = raw(s_), v = raw(v_);
+    const auto fij = raw(fij_);
     const real *r = raw(r_), *omega = raw(omega_);
     const int *pi = raw(pi_), *pj = raw(pj_);
-    real* ft = raw(ft_);
-    const real* damp = raw(damp_);
+    creal* ft = raw(ft_);
+    const creal* damp = raw(damp_);
     int *coh = raw(coh_), *touching = raw(touching_);
     // Everything the loop reads as locals (pointers, parameters), so that the compiler
     // sees loop invariants and vectorises.
@@ -143,8 +144,8 @@ PairSums pair_pass(const ContactParams& c, Particles& p, NeighborList& nl, const
       if (M::friction || M::damping) kin.ldot = hdl * ds + hl * Vec2{in.dvx[q], in.dvy[q]};
       kin.wr = M::rotation ? in.wr[q] : real(0);
       const bool was_cohesive = M::cohesion & (coh[k] != 0);
-      const PairForce f = contact_force<M>(cp, kin, in.rs[q], M::damping ? damp[k] : real(0),
-                                           M::friction ? ft[k] : real(0), was_cohesive, dtl);
+      const PairForce f = contact_force<M>(cp, kin, in.rs[q], M::damping ? damp[k] : creal(0),
+                                           M::friction ? ft[k] : creal(0), was_cohesive, dtl);
       if (M::cohesion) coh[k] = int(f.cohesive);
       if (M::friction) ft[k] = f.ft;
       touching[k] = int(f.touching);
@@ -195,8 +196,10 @@ GatherSums gather_pass(const char* name, Particles& p, const NeighborList& nl, c
   return block_reduce<GatherSums>(name, (n + B - 1) / B, KOKKOS_LAMBDA(int blk, GatherSums& acc) {
     const int i0 = blk * B, ni = dem::min(B, n - i0);
     const int *of = raw(offs), *tof = raw(toffs), *tpp = raw(tp);
-    const auto fj = raw(fij), vv = raw(v), fo = raw(force);
-    const real *fts = raw(ft), *rr = raw(r);
+    const auto fj = raw(fij);
+    const auto vv = raw(v), fo = raw(force);
+    const creal* fts = raw(ft);
+    const real* rr = raw(r);
     real* tq = raw(torque);
     const Mat2 hl = h;
     for (int i = i0; i < i0 + ni; ++i) {

@@ -83,7 +83,7 @@ void build_neighbors(NeighborList& nl, Particles& p, const Cell& cell, bool sort
   });
 
   // History transfer: look the pair up in the old list, in either order.
-  View1<real> ft("ft", np);
+  View1<creal> ft("ft", np);
   View1<int> coh("cohesive", np);
   if (nl.n_pairs > 0) {
     auto ooff = nl.offsets; auto oj = nl.pair_j; auto oft = nl.ft; auto ocoh = nl.cohesive;
@@ -116,7 +116,7 @@ void build_neighbors(NeighborList& nl, Particles& p, const Cell& cell, bool sort
   nl.t_offsets = toff; nl.t_pairs = tp;
   nl.ft = ft; nl.cohesive = coh;
   nl.touching = View1<int>("touching", np);
-  nl.fij = View2<real>("fij", np);
+  nl.fij = View2<creal>("fij", np);
   nl.ahead = -1;
   ++nl.version;
   nl.h_ref = cell.h;

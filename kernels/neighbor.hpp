@@ -15,10 +15,10 @@ struct NeighborList {
   View1<int> t_offsets;   // n+1: pairs of particle j as second member
   View1<int> t_pairs;
   // Per-pair state.
-  View1<real> ft;         // tangential spring force (on j, along t = perp(n)); invariant under i<->j
+  View1<creal> ft;        // tangential spring force (on j, along t = perp(n)); invariant under i<->j
   View1<int> cohesive;    // 1 while the bond holds
   View1<int> touching;    // 1 if in contact at the last force evaluation
-  View2<real> fij;        // force on j from i (real space)
+  View2<creal> fij;       // force on j from i (real space)
   // Rebuild reference.
   Mat2 h_ref;
   real r_max = 0;
@@ -32,7 +32,7 @@ struct NeighborList {
   // between builds: the cutoff depends on them too), the density and the stiffness, so
   // computed once for a list instead of a division and a square root a pair and step.
   // Valid while damping_version is version and kn and rho are those it was computed with.
-  View1<real> damping_scale;
+  View1<creal> damping_scale;
   long damping_version = -1;
   real damping_kn = 0, damping_rho = 0;
   // Changes whenever the pairs do (a build, a restore from a checkpoint): what caches of

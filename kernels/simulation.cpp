@@ -19,7 +19,7 @@ void Simulation::initialize() {
   // The kernels of a model without friction (cohesion) leave the springs (bond flags) as
   // they were: cleared here, a later stage with friction (cohesion) starts from none
   // rather than from values frozen since an earlier stage.
-  if (!model.friction) Kokkos::deep_copy(nl.ft, real(0));
+  if (!model.friction) Kokkos::deep_copy(nl.ft, creal(0));
   if (!model.cohesion) Kokkos::deep_copy(nl.cohesive, 0);
   const Mat2 hi = cell.h.inverse();
   auto a = p.a; auto f = p.force; auto r = p.radius; auto al = p.alpha; auto tq = p.torque;

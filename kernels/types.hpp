@@ -9,6 +9,13 @@ using real = float;
 #else
 using real = double;
 #endif
+// The contact law's arithmetic and the pair values it writes (forces, springs): float in
+// the mixed build (DEM_REAL=mixed), where positions, cell, geometry and sums stay double.
+#ifdef DEM_MIXED
+using creal = float;
+#else
+using creal = real;
+#endif
 
 using ExecSpace = Kokkos::DefaultExecutionSpace;
 using MemSpace = ExecSpace::memory_space;
@@ -16,16 +23,20 @@ using MemSpace = ExecSpace::memory_space;
 template <class T> using View1 = Kokkos::View<T*, MemSpace>;
 template <class T> using View2 = Kokkos::View<T* [2], MemSpace>;
 
-struct Vec2 {
-  real x = 0, y = 0;
+template <class T> struct Vec2T {
+  T x = 0, y = 0;
 };
-KOKKOS_INLINE_FUNCTION Vec2 operator+(Vec2 a, Vec2 b) { return {a.x + b.x, a.y + b.y}; }
-KOKKOS_INLINE_FUNCTION Vec2 operator-(Vec2 a, Vec2 b) { return {a.x - b.x, a.y - b.y}; }
-KOKKOS_INLINE_FUNCTION Vec2 operator*(real c, Vec2 a) { return {c * a.x, c * a.y}; }
-KOKKOS_INLINE_FUNCTION real dot(Vec2 a, Vec2 b) { return a.x * b.x + a.y * b.y; }
-KOKKOS_INLINE_FUNCTION real norm(Vec2 a) { return sqrt(dot(a, a)); }
+using Vec2 = Vec2T<real>;
+using Vec2c = Vec2T<creal>;
+template <class T> struct Id { using type = T; };  // keeps a scalar argument out of deduction
+template <class T> KOKKOS_INLINE_FUNCTION Vec2T<T> operator+(Vec2T<T> a, Vec2T<T> b) { return {a.x + b.x, a.y + b.y}; }
+template <class T> KOKKOS_INLINE_FUNCTION Vec2T<T> operator-(Vec2T<T> a, Vec2T<T> b) { return {a.x - b.x, a.y - b.y}; }
+template <class T> KOKKOS_INLINE_FUNCTION Vec2T<T> operator*(typename Id<T>::type c, Vec2T<T> a) { return {c * a.x, c * a.y}; }
+template <class T> KOKKOS_INLINE_FUNCTION T dot(Vec2T<T> a, Vec2T<T> b) { return a.x * b.x + a.y * b.y; }
+template <class T> KOKKOS_INLINE_FUNCTION T norm(Vec2T<T> a) { return sqrt(dot(a, a)); }
+template <class T, class U> KOKKOS_INLINE_FUNCTION Vec2T<T> to(Vec2T<U> a) { return {T(a.x), T(a.y)}; }
 // Counter-clockwise quarter turn: the contact tangent is t = perp(n).
-KOKKOS_INLINE_FUNCTION Vec2 perp(Vec2 a) { return {-a.y, a.x}; }
+template <class T> KOKKOS_INLINE_FUNCTION Vec2T<T> perp(Vec2T<T> a) { return {-a.y, a.x}; }
 
 // Row-major 2x2: m(r,c) with xy = row 0, column 1. Columns of the cell matrix are the
 // cell vectors u, v.

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The benchmarks' sample: perf/state.toml run by a preset's app, into build/perf-state
-# (build/perf-state-float for the float preset). Made when missing, when its
+# (build/perf-state-float and -mixed for those presets). Made when missing, when its
 # checkpoint is of another format version than this source writes (dem-bench would
 # refuse it), or when it was made from another perf/state.toml than the present one
 # (its copy in the folder, scene.toml; a folder made before the scene's stages has
@@ -11,7 +11,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 preset=${1:-openmp}
 out=build/perf-state
-[ "$preset" = float ] && out=build/perf-state-float
+case "$preset" in float|mixed) out=build/perf-state-$preset;; esac  # their checkpoints store float records
 want=$(sed -n 's/.*kVersion = \([0-9]*\);.*/\1/p' app/checkpoint_format.hpp)
 version() { [ -f "$out/checkpoint.bin" ] && od -An -tu4 -j8 -N4 "$out/checkpoint.bin" | tr -d ' ' || echo none; }
 have=$(version)

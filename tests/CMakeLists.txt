@@ -87,6 +87,26 @@ if(DEM_FLOAT_BUILD_DIR)
     ENVIRONMENT "OMP_WAIT_POLICY=passive" TIMEOUT 120)
 endif()
 
+# Mixed precision against double (DEM_MIXED_BUILD_DIR, e.g. scripts/build mixed): the law's
+# arithmetic is float, the geometry (branch, length, overlap) double, so each force
+# carries one float rounding, a relative eps_f = 6e-8, not float's |h| eps_f / delta_max
+# = 1e-4 (above). Over N steps these add up as a random walk, sqrt(N) eps_f on forces
+# and velocities, about 10 times more in the small-scale columns: tolerance 50 sqrt(N)
+# eps_f = 1e-4 at N = 1000 (measured 3.0e-6; 9.3e-7 at 200 steps, against float's 8.0e-3).
+# A build that rounds the positions or the overlap to float fails it by orders of
+# magnitude (float: 0.99 at 1000 steps).
+if(DEM_MIXED_BUILD_DIR)
+  add_test(NAME trajectory_mixed_vs_double
+    COMMAND ${CMAKE_COMMAND}
+      -DEXE_A=$<TARGET_FILE:dem_trajectory> -DENV_A=OMP_NUM_THREADS=1
+      -DEXE_B=${DEM_MIXED_BUILD_DIR}/tests/dem-trajectory -DENV_B=OMP_NUM_THREADS=1
+      -DCOMPARE=$<TARGET_FILE:dem_trajectory_compare> -DTOL=1e-4 -DSTEPS=1000
+      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/trajectory_mixed_vs_double
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_trajectories.cmake)
+  set_tests_properties(trajectory_mixed_vs_double PROPERTIES
+    ENVIRONMENT "OMP_WAIT_POLICY=passive" TIMEOUT 120)
+endif()
+
 # GoogleTest: the installed package, else its source tree (DEM_GTEST_SOURCE: Debian's
 # /usr/src/googletest, carried to an offline GPU machine by perf/gpu/inputs.sh); with
 # neither, only the trajectory programs are built.
