@@ -70,9 +70,10 @@ FACTORS = [
          runs=[P(dt=x) for x in (0.01, 0.02, 0.05, 0.1, 0.15, 0.2, 0.3)], tier=1),
     dict(key="dt_verlet", title="Time step, velocity Verlet", label="dt_fraction", vary="dt", ref=REF_NUM,
          runs=[P(dt=x, integrator="verlet") for x in (0.02, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3)], tier=1),
-    dict(key="precision", title="Precision (float build against double)", label="real, dt_fraction, I",
-         vary=("real", "dt", "I"), ref=None,  # each float run against the double run at the same settings
-         runs=[P(real="float"), P(real="float", dt=0.02), P(real="float", I=1e-4)], tier=1),
+    dict(key="precision", title="Precision (float and mixed builds against double)", label="real, dt_fraction, I",
+         vary=("real", "dt", "I"), ref=None,  # each float or mixed run against the double run at the same settings
+         runs=[P(real="float"), P(real="float", dt=0.02), P(real="float", I=1e-4),
+               P(real="mixed"), P(real="mixed", dt=0.02), P(real="mixed", I=1e-4)], tier=1),
     dict(key="noise", title="Noise floor: dt_fraction changed by 1 to 3 %", label="dt_fraction",
          vary="dt", ref=P(), runs=[P(dt=x) for x in (0.097, 0.099, 0.101, 0.103)], tier=1),
     dict(key="noise_Iref", title="Noise floor at I = 1e-4 (tier 2)", label="dt_fraction, I",
@@ -98,7 +99,7 @@ PAIR_REF = {
 }
 # Cost per particle-step: short runs (I = 1e-3 to 2 %) of these variants, one at a time after the
 # grid, repeated TIMING_REPS times in turn so that the machine's load hits all alike.
-TIMING = [P(), P(integrator="verlet"), P(real="float"), P(skin=0.05), P(skin=0.2), P(skin=0.4), P(sort=0),
+TIMING = [P(), P(integrator="verlet"), P(real="float"), P(real="mixed"), P(skin=0.05), P(skin=0.2), P(skin=0.4), P(sort=0),
           P(sort=200)]
 TIMING_REPS = 3
 TIMING_STRAIN = 0.02
@@ -157,7 +158,7 @@ def load_run(p, iso_dir):
     bx["output"]["snapshots"] = []
     bx["output"]["every"] = OUTPUT_STRAIN
     sc["output"] = dict(progress_seconds=60.0)
-    return Run(load_name(p), sc, "openmp" if p["real"] == "double" else "float", 2500, "load", params=p)
+    return Run(load_name(p), sc, {"double": "openmp", "float": "float", "mixed": "mixed"}[p["real"]], 2500, "load", params=p)
 
 
 def size_run(n, seed, prep=False):
