@@ -1,9 +1,10 @@
-// dem-step-rate CHECKPOINT K...: the whole biaxial step of BM_BiaxialStep (the dense
+// dem-step-rate [--profile] CHECKPOINT K...: the whole biaxial step of BM_BiaxialStep (the dense
 // state of CHECKPOINT tiled k x k) timed without Google Benchmark, for machines that
 // lack it (the offline GPU check, perf/gpu/run.sh). Per k: particles, the median
 // particle-steps/s of five windows of DEM_STEP_RATE_STEPS / 5 steps (default 1000 in
 // all, BM_BiaxialStep's window) with their range, steps per neighbour build, and the
 // peak of the memory allocated in each Kokkos memory space while the system lived.
+// --profile: the kernel timer's table of the timed windows (dem::profile).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -12,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "kernel_timer.hpp"
 #include "tiled_state.hpp"
 
 namespace {
@@ -46,7 +48,7 @@ std::string peaks() {
   return s;
 }
 
-void rate(const std::string& checkpoint, int k, long steps) {
+void rate(const std::string& checkpoint, int k, long steps, bool profile) {
   g_mem.peak = g_mem.now;  // this size's peak, over what is still allocated
   dem::Simulation sim;
   perf::make_tiled(checkpoint, k, sim);
@@ -55,18 +57,23 @@ void rate(const std::string& checkpoint, int k, long steps) {
   const int windows = 5, builds0 = sim.nl.builds;
   const long per = std::max(1L, steps / windows);
   std::vector<double> r;
+  if (profile) dem::profile::start();
+  const auto t_all = std::chrono::steady_clock::now();
   for (int w = 0; w < windows; ++w) {
     const auto t0 = std::chrono::steady_clock::now();
     sim.run(per);
     Kokkos::fence();
     r.push_back(double(sim.p.n) * double(per) / std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_all).count();
+  if (profile) dem::profile::stop();
   std::sort(r.begin(), r.end());
   const int builds = sim.nl.builds - builds0;
   const std::string per_build = builds > 0 ? std::to_string(long(per * windows / builds)) + " steps per neighbour build"
                                            : "no neighbour build";
   std::printf("k %d: %d disks, %ld steps, %.4g particle-steps/s (windows %.4g-%.4g), %s; peak memory: %s\n", k,
               sim.p.n, per * windows, r[windows / 2], r.front(), r.back(), per_build.c_str(), peaks().c_str());
+  if (profile) std::printf("%s", dem::profile::table(dem::profile::kernel_times(), wall).c_str());
   std::fflush(stdout);
 }
 
@@ -75,8 +82,10 @@ void rate(const std::string& checkpoint, int k, long steps) {
 int main(int argc, char** argv) {
   Kokkos::initialize(argc, argv);
   int rc = 0;
+  const bool profile = argc > 1 && std::string(argv[1]) == "--profile";
+  if (profile) --argc, ++argv;
   if (argc < 3) {
-    std::fprintf(stderr, "usage: dem-step-rate CHECKPOINT K... (perf/state.sh makes the checkpoint)\n");
+    std::fprintf(stderr, "usage: dem-step-rate [--profile] CHECKPOINT K... (perf/state.sh makes the checkpoint)\n");
     rc = 2;
   } else {
     KT::set_allocate_data_callback(on_alloc);
@@ -84,7 +93,7 @@ int main(int argc, char** argv) {
     const char* s = std::getenv("DEM_STEP_RATE_STEPS");
     const long steps = s ? std::atol(s) : 1000;
     try {
-      for (int a = 2; a < argc; ++a) rate(argv[1], std::atoi(argv[a]), steps);
+      for (int a = 2; a < argc; ++a) rate(argv[1], std::atoi(argv[a]), steps, profile);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "dem-step-rate: %s\n", e.what());
       rc = 1;
