@@ -88,12 +88,8 @@ void put_simulation(Records& r, const dem::Simulation& sim, const RunFrame& fram
   r.put_scalar("real_bytes", int32_t(sizeof(real)));
   const auto& p = sim.p;
   r.put_scalar("p.n", int32_t(p.n));
-  put_view(r, "p.s", p.s); put_view(r, "p.v", p.v); put_view(r, "p.a", p.a); put_view(r, "p.b", p.b);
-  put_view(r, "p.s_ref", p.s_ref); put_view(r, "p.image", p.image);
-  put_view(r, "p.theta", p.theta); put_view(r, "p.omega", p.omega);
-  put_view(r, "p.alpha", p.alpha); put_view(r, "p.alpha3", p.alpha3);
-  put_view(r, "p.radius", p.radius); r.put_scalar("p.density", p.material.rho);
-  put_view(r, "p.force", p.force); put_view(r, "p.torque", p.torque); put_view(r, "p.gid", p.gid);
+  p.for_each_field([&](const char* name, const auto& v) { put_view(r, std::string("p.") + name, v); });
+  r.put_scalar("p.density", p.material.rho);
 
   const auto& nl = sim.nl;
   r.put_scalar("nl.n_pairs", int32_t(nl.n_pairs));
@@ -160,16 +156,9 @@ void get_simulation(const Records& r, dem::Simulation& out, RunFrame& frame_out)
   using dem::View2;
   auto& p = sim.p;
   p = dem::Particles(n);
-  p.s = get_view<View2<real>>(r, "p.s", n); p.v = get_view<View2<real>>(r, "p.v", n);
-  p.a = get_view<View2<real>>(r, "p.a", n); p.b = get_view<View2<real>>(r, "p.b", n);
-  p.s_ref = get_view<View2<real>>(r, "p.s_ref", n); p.image = get_view<View2<int>>(r, "p.image", n);
-  p.theta = get_view<View1<real>>(r, "p.theta", n); p.omega = get_view<View1<real>>(r, "p.omega", n);
-  p.alpha = get_view<View1<real>>(r, "p.alpha", n); p.alpha3 = get_view<View1<real>>(r, "p.alpha3", n);
-  p.radius = get_view<View1<real>>(r, "p.radius", n);
+  p.for_each_field([&](const char* name, auto& v) { v = get_view<std::decay_t<decltype(v)>>(r, std::string("p.") + name, n); });
   p.material.rho = r.scalar<real>("p.density");
   if (!(p.material.rho > 0) || !std::isfinite(double(p.material.rho))) r.fail("record 'p.density' out of range");
-  p.force = get_view<View2<real>>(r, "p.force", n); p.torque = get_view<View1<real>>(r, "p.torque", n);
-  p.gid = to_view<View1<int>>(gid, "gid", n);
 
   auto& nl = sim.nl;
   nl.n_pairs = np;

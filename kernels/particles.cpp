@@ -1,5 +1,8 @@
 #include "particles.hpp"
 
+#include <string>
+#include <type_traits>
+
 namespace dem {
 
 // Outside the constructor: CUDA's extended lambdas cannot live in a constructor.
@@ -8,12 +11,8 @@ void fill_identity(const View1<int>& v) {
                        KOKKOS_LAMBDA(int i) { v(i) = i; });
 }
 
-Particles::Particles(int n_)
-    : n(n_),
-      s("s", n_), v("v", n_), a("a", n_), b("b", n_), s_ref("s_ref", n_), image("image", n_),
-      theta("theta", n_), omega("omega", n_), alpha("alpha", n_), alpha3("alpha3", n_),
-      radius("radius", n_),
-      force("force", n_), torque("torque", n_), gid("gid", n_) {
+Particles::Particles(int n_) : n(n_) {
+  for_each_field([&](const char* name, auto& view) { view = std::decay_t<decltype(view)>(std::string(name), n_); });
   fill_identity(gid);
 }
 
@@ -37,12 +36,7 @@ void permute_view(V& view, const View1<int>& perm) {
 }  // namespace
 
 void Particles::permute(const View1<int>& perm) {
-  permute_view(s, perm); permute_view(v, perm); permute_view(a, perm); permute_view(b, perm);
-  permute_view(s_ref, perm); permute_view(image, perm);
-  permute_view(theta, perm); permute_view(omega, perm); permute_view(alpha, perm);
-  permute_view(alpha3, perm);
-  permute_view(radius, perm);
-  permute_view(force, perm); permute_view(torque, perm); permute_view(gid, perm);
+  for_each_field([&](const char*, auto& view) { permute_view(view, perm); });
 }
 
 }  // namespace dem

@@ -29,8 +29,21 @@ struct Particles {
   Particles() = default;
   explicit Particles(int n_);
 
+  // Every per-particle array once, in a fixed order, as f(name, view): allocation,
+  // re-sorting and checkpoints go through this list, so a per-particle field is added
+  // here and nowhere else (derived outputs such as state files choose their columns).
+  template <class F> void for_each_field(F&& f) { fields(*this, f); }
+  template <class F> void for_each_field(F&& f) const { fields(*this, f); }
+
   // Reorders every per-particle array: new index k takes old index perm(k).
   void permute(const View1<int>& perm);
+
+ private:
+  template <class P, class F> static void fields(P& p, F& f) {
+    f("s", p.s); f("v", p.v); f("a", p.a); f("b", p.b); f("s_ref", p.s_ref); f("image", p.image);
+    f("theta", p.theta); f("omega", p.omega); f("alpha", p.alpha); f("alpha3", p.alpha3);
+    f("radius", p.radius); f("force", p.force); f("torque", p.torque); f("gid", p.gid);
+  }
 };
 
 // v(i) = i.

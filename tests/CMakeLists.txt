@@ -145,6 +145,7 @@ set(DEM_TEST_SOURCES
   test_cell_control.cpp
   test_diagnostics.cpp
   test_kernel_timer.cpp
+  test_particles.cpp
 )
 add_executable(dem_physics_tests ${DEM_TEST_SOURCES})
 target_link_libraries(dem_physics_tests PRIVATE dem_kernels GTest::gtest)

@@ -9,7 +9,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <map>
 #include <set>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -301,6 +303,20 @@ std::vector<real> host(const V& v) {
     if constexpr (V::rank == 2) out.insert(out.end(), {h(i, 0), h(i, 1)});
     else out.push_back(h(i));
   }
+  return out;
+}
+
+// Every registered per-particle field (Particles::for_each_field) by name, as host values.
+inline std::map<std::string, std::vector<double>> fields(const Particles& p) {
+  std::map<std::string, std::vector<double>> out;
+  p.for_each_field([&](const char* name, const auto& v) {
+    auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), v);
+    auto& o = out[name];
+    for (size_t i = 0; i < v.extent(0); ++i) {
+      if constexpr (std::decay_t<decltype(v)>::rank == 2) o.insert(o.end(), {double(h(i, 0)), double(h(i, 1))});
+      else o.push_back(double(h(i)));
+    }
+  });
   return out;
 }
 

@@ -162,14 +162,8 @@ void expect_every_field_equal(const Simulation& a, const app::RunFrame& fa, cons
   using test::host;
   const auto& p = a.p; const auto& q = b.p;
   ASSERT_EQ(p.n, q.n);
-  EXPECT_EQ(host(p.s), host(q.s)); EXPECT_EQ(host(p.v), host(q.v));
-  EXPECT_EQ(host(p.a), host(q.a)); EXPECT_EQ(host(p.b), host(q.b));
-  EXPECT_EQ(host(p.s_ref), host(q.s_ref)); EXPECT_EQ(ints(p.image), ints(q.image));
-  EXPECT_EQ(host(p.theta), host(q.theta)); EXPECT_EQ(host(p.omega), host(q.omega));
-  EXPECT_EQ(host(p.alpha), host(q.alpha)); EXPECT_EQ(host(p.alpha3), host(q.alpha3));
-  EXPECT_EQ(host(p.radius), host(q.radius)); EXPECT_EQ(p.material.rho, q.material.rho);
-  EXPECT_EQ(host(p.force), host(q.force)); EXPECT_EQ(host(p.torque), host(q.torque));
-  EXPECT_EQ(host(p.gid), host(q.gid));
+  EXPECT_EQ(test::fields(p), test::fields(q));  // every registered per-particle field
+  EXPECT_EQ(p.material.rho, q.material.rho);
 
   const auto& m = a.nl; const auto& n = b.nl;
   EXPECT_EQ(m.n_pairs, n.n_pairs); EXPECT_EQ(m.builds, n.builds);
