@@ -191,7 +191,6 @@ if(TARGET dem_protocol)
     PROPERTIES ENVIRONMENT "OMP_PROC_BIND=false" TIMEOUT 120)
 endif()
 
-
 # Test directories of other parts of the project (present in some checkouts).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/analysis/CMakeLists.txt AND TARGET dem_analysis)
   add_subdirectory(analysis)

@@ -37,7 +37,7 @@ echo "== 2. analytic stress and brute-force neighbour lists on this backend"
 if [ -x "$build/tests/dem_physics_tests" ]; then
   timeout 300 "$build/tests/dem_physics_tests" --gtest_filter='Stress.*:*NeighborList*' --gtest_brief=1
 else
-  echo "no dem_physics_tests in $build (no GoogleTest and no DEM_GTEST_SOURCE): skipped" >&2; exit 1
+  echo "no dem_physics_tests in $build (no GoogleTest and no DEM_GTEST_SOURCE): the device tests cannot run" >&2; exit 1
 fi
 
 echo "== 3. whole biaxial step"
@@ -47,9 +47,12 @@ if [ -x "$build/app/dem-biaxial" ] && [ -f "$inputs/quick_openmp.json" ]; then
   echo "== 4. the quick scene, against the OpenMP run"
   timeout 240 "$build/app/dem-biaxial" scenes/quick.toml -o "$out/quick" --no-figures >"$out/quick.log" 2>&1 \
     || { tail -n 20 "$out/quick.log"; echo "quick scene failed" >&2; exit 1; }
-  # iso, peak and final e, z, q/s0 of both runs (no python on the GPU machine: awk on the
-  # pretty-printed summary, one key per line).
-  pick() { awk '/^  "[a-z_]+": [{]/ {sec = $1} /^    "(e|z|q_over_s0|eps11)":/ {print sec $1, $2}' "$1" | tr -d '",'; }
+  # iso, peak and final e, z, q/s0, eps11 of both runs (no python on the GPU machine: awk on
+  # the indented summary, one key per line, whatever the indent width).
+  pick() { awk 'match($0, /^ +/) { ind = RLENGTH; if (!l1) l1 = ind }
+                ind == l1 { split($0, a, "\""); sec = /[{] *$/ ? a[2] : "" }
+                ind == 2 * l1 && sec ~ /^(iso|peak|final)$/ { split($0, a, "\""); v = $NF; gsub(/[",]/, "", v)
+                                                             if (a[2] ~ /^(e|z|q_over_s0|eps11)$/) print sec "." a[2], v }' "$1"; }
   paste <(pick "$inputs/quick_openmp.json") <(pick "$out/quick/summary.json" | cut -d' ' -f2) \
     | awk 'BEGIN {printf "%-20s %-22s %s\n", "quantity", "openmp", "this build"} {printf "%-20s %-22s %s\n", $1, $2, $3}'
 fi
