@@ -38,30 +38,17 @@ void end() {
 }
 
 // The user's library sees each event first at the start and last at the end, so that its
-// own timing excludes ours.
-void begin_for(const char* n, uint32_t dev, uint64_t* id) {
-  if (g.before.begin_parallel_for) g.before.begin_parallel_for(n, dev, id);
+// own timing excludes ours. One pair of callbacks per kind of kernel (for, reduce, scan),
+// told apart by the EventSet member that holds the user's callback.
+template <auto Begin>
+void begin_kernel(const char* n, uint32_t dev, uint64_t* id) {
+  if (g.before.*Begin) (g.before.*Begin)(n, dev, id);
   begin(n);
 }
-void begin_reduce(const char* n, uint32_t dev, uint64_t* id) {
-  if (g.before.begin_parallel_reduce) g.before.begin_parallel_reduce(n, dev, id);
-  begin(n);
-}
-void begin_scan(const char* n, uint32_t dev, uint64_t* id) {
-  if (g.before.begin_parallel_scan) g.before.begin_parallel_scan(n, dev, id);
-  begin(n);
-}
-void end_for(uint64_t id) {
+template <auto End>
+void end_kernel(uint64_t id) {
   end();
-  if (g.before.end_parallel_for) g.before.end_parallel_for(id);
-}
-void end_reduce(uint64_t id) {
-  end();
-  if (g.before.end_parallel_reduce) g.before.end_parallel_reduce(id);
-}
-void end_scan(uint64_t id) {
-  end();
-  if (g.before.end_parallel_scan) g.before.end_parallel_scan(id);
+  if (g.before.*End) (g.before.*End)(id);
 }
 
 }  // namespace
@@ -71,12 +58,12 @@ void start() {
   g.on = true;
   g.open.clear();
   g.times.clear();
-  KT::set_begin_parallel_for_callback(begin_for);
-  KT::set_end_parallel_for_callback(end_for);
-  KT::set_begin_parallel_reduce_callback(begin_reduce);
-  KT::set_end_parallel_reduce_callback(end_reduce);
-  KT::set_begin_parallel_scan_callback(begin_scan);
-  KT::set_end_parallel_scan_callback(end_scan);
+  KT::set_begin_parallel_for_callback(begin_kernel<&KT::EventSet::begin_parallel_for>);
+  KT::set_end_parallel_for_callback(end_kernel<&KT::EventSet::end_parallel_for>);
+  KT::set_begin_parallel_reduce_callback(begin_kernel<&KT::EventSet::begin_parallel_reduce>);
+  KT::set_end_parallel_reduce_callback(end_kernel<&KT::EventSet::end_parallel_reduce>);
+  KT::set_begin_parallel_scan_callback(begin_kernel<&KT::EventSet::begin_parallel_scan>);
+  KT::set_end_parallel_scan_callback(end_kernel<&KT::EventSet::end_parallel_scan>);
 }
 
 void stop() {
