@@ -51,8 +51,10 @@ TEST(Particles, PermuteMovesEveryField) {
     auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), v);
     for (int k = 0; k < n; ++k) {
       const double want = 100 * f + 10 * order[size_t(k)];
-      if constexpr (std::decay_t<decltype(v)>::rank == 1) EXPECT_EQ(double(h(k)), want) << name << " " << k;
-      else {
+      // Braces around each branch: nvcc cannot parse a bare EXPECT_EQ before an else.
+      if constexpr (std::decay_t<decltype(v)>::rank == 1) {
+        EXPECT_EQ(double(h(k)), want) << name << " " << k;
+      } else {
         EXPECT_EQ(double(h(k, 0)), want) << name << " " << k;
         EXPECT_EQ(double(h(k, 1)), want + 1) << name << " " << k;
       }
