@@ -12,6 +12,8 @@ set(DEM_REAL "double" CACHE STRING "Floating-point type of the kernels: double, 
 set_property(CACHE DEM_REAL PROPERTY STRINGS double float mixed)
 set(DEM_KOKKOS_SOURCE "" CACHE PATH "Kokkos source tree to build in-tree (else find_package)")
 set(DEM_BACKEND "OpenMP" CACHE STRING "Backend for an in-tree Kokkos: OpenMP, Serial or CUDA")
+option(DEM_MPI "Domain decomposition over MPI ranks (Open MPI): mpirun -np P dem-biaxial SCENE" OFF)
+option(DEM_MPI_DEVICE_BUFFERS "DEM_MPI with a GPU-aware (CUDA-aware) MPI: halo buffers go to MPI in device memory" OFF)
 option(DEM_BUILD_TESTS "Build the tests" ON)
 option(DEM_BUILD_PERF "Build the benchmarks" ON)
 option(DEM_BUILD_APP "Build the biaxial app" ON)

@@ -18,23 +18,24 @@ void bin_particles(Particles& p, const Cell& cell, real cutoff, Bins& bins) {
                              std::to_string(cutoff) + " must be below half the smallest cell width " +
                              std::to_string(dem::min(w.x, w.y)));
   // Far more bins than particles only happens for an exploded cell; cap the count.
-  const double cap = 4.0 * p.n + 16;
+  const int n = p.n_local();  // ghosts too: they are second members of pairs
+  const double cap = 4.0 * n + 16;
   auto fit = [&](double width, double limit) {
     const double k = std::min(std::floor(width / cutoff), limit);
     return k >= 3 ? int(k) : 1;  // fewer than three bins: one bin, minimum image resolves copies
   };
   const int nx = fit(w.x, cap), ny = fit(w.y, std::floor(cap / nx));
   bins.nx = nx; bins.ny = ny;
-  if (int(bins.of.extent(0)) != p.n) {
-    bins.of = View1<int>("bin_of", p.n);
-    bins.members = View1<int>("bin_members", p.n);
+  if (int(bins.of.extent(0)) != n) {
+    bins.of = View1<int>("bin_of", n);
+    bins.members = View1<int>("bin_members", n);
   }
   if (int(bins.offsets.extent(0)) != nx * ny + 1) bins.offsets = View1<int>("bin_offsets", nx * ny + 1);
   View1<int> counts("bin_counts", nx * ny);
 
   auto s = p.s; auto image = p.image; auto of = bins.of;
   int bad = 0;
-  Kokkos::parallel_reduce("dem::bin_assign", Kokkos::RangePolicy<ExecSpace>(0, p.n), KOKKOS_LAMBDA(int i, int& nbad) {
+  Kokkos::parallel_reduce("dem::bin_assign", Kokkos::RangePolicy<ExecSpace>(0, n), KOKKOS_LAMBDA(int i, int& nbad) {
     if (!dem::isfinite(s(i, 0)) || !dem::isfinite(s(i, 1))) {  // keep indices valid; reported below
       s(i, 0) = s(i, 1) = 0;
       nbad += 1;
@@ -54,7 +55,7 @@ void bin_particles(Particles& p, const Cell& cell, real cutoff, Bins& bins) {
   exclusive_scan("dem::bin_scan", counts, bins.offsets);
   Kokkos::deep_copy(counts, 0);
   auto offsets = bins.offsets; auto members = bins.members;
-  Kokkos::parallel_for("dem::bin_fill", Kokkos::RangePolicy<ExecSpace>(0, p.n), KOKKOS_LAMBDA(int i) {
+  Kokkos::parallel_for("dem::bin_fill", Kokkos::RangePolicy<ExecSpace>(0, n), KOKKOS_LAMBDA(int i) {
     const int b = of(i);
     members(offsets(b) + Kokkos::atomic_fetch_add(&counts(b), 1)) = i;
   });

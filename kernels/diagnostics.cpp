@@ -1,6 +1,7 @@
 #include "diagnostics.hpp"
 
 #include "block_reduce.hpp"
+#include "halo.hpp"
 
 #include <vector>
 
@@ -16,9 +17,14 @@ KOKKOS_INLINE_FUNCTION real pair_overlap(int k, const View1<int>& pi, const View
   const Vec2 l = h * min_image(Vec2{s(j, 0) - s(i, 0), s(j, 1) - s(i, 1)});
   return r(i) + r(j) - norm(l);
 }
+// Sums over the ranks of the halo (none: as they are).
+template <int N> void add_ranks(const Halo* halo, double (&v)[N]) {
+  if (halo) halo->comm().sum(v, N);
+}
 }  // namespace
 
-Energies energies(const Particles& p, const NeighborList& nl, const Cell& cell, const ContactParams& c) {
+Energies energies(const Particles& p, const NeighborList& nl, const Cell& cell, const ContactParams& c,
+                  const Halo* halo) {
   Energies e;
   const Mat2 h = cell.h;
   auto v = p.v; auto r = p.radius; auto om = p.omega;
@@ -29,34 +35,48 @@ Energies energies(const Particles& p, const NeighborList& nl, const Cell& cell, 
     acc.v[1] += real(0.5) * mat.inertia(r(i)) * om(i) * om(i);
   });
   e.kinetic_translation = kin.v[0]; e.kinetic_rotation = kin.v[1];
-  auto pi = nl.pair_i; auto pj = nl.pair_j; auto s = p.s; auto ft = nl.ft;
+  auto pi = nl.pair_i; auto pj = nl.pair_j; auto s = p.s; auto ft = nl.ft; auto cnt = nl.counted;
+  const bool shared = cnt.extent(0) > 0;
   const real kn = c.kn, kt = c.kt;
   e.elastic = ordered_sum<real>("dem::elastic_energy", nl.n_pairs, KOKKOS_LAMBDA(int k, real& el) {
     const real d = pair_overlap(k, pi, pj, s, r, h);
-    if (d >= 0) el += real(0.5) * kn * d * d + (kt > 0 ? ft(k) * ft(k) / (2 * kt) : real(0));
+    if (d >= 0 && (!shared || cnt(k))) el += real(0.5) * kn * d * d + (kt > 0 ? ft(k) * ft(k) / (2 * kt) : real(0));
   });
+  if (halo) {
+    double v[3] = {double(e.kinetic_translation), double(e.kinetic_rotation), double(e.elastic)};
+    add_ranks(halo, v);
+    e.kinetic_translation = real(v[0]); e.kinetic_rotation = real(v[1]); e.elastic = real(v[2]);
+  }
   return e;
 }
 
-real unbalanced_force(const Particles& p, const NeighborList& nl, const Cell& cell, const ContactParams& c) {
+real unbalanced_force(const Particles& p, const NeighborList& nl, const Cell& cell, const ContactParams& c,
+                      const Halo* halo) {
   auto f = p.force;
   const real fsum = ordered_sum<real>("dem::resultant_sum", p.n, KOKKOS_LAMBDA(int i, real& acc) {
     acc += sqrt(f(i, 0) * f(i, 0) + f(i, 1) * f(i, 1));
   });
-  auto pi = nl.pair_i; auto pj = nl.pair_j; auto s = p.s; auto r = p.radius;
+  auto pi = nl.pair_i; auto pj = nl.pair_j; auto s = p.s; auto r = p.radius; auto cnt = nl.counted;
+  const bool shared = cnt.extent(0) > 0;
   const Mat2 h = cell.h;
   const real kn = c.kn;
   // Sum of the contact forces and number of contacts (exact in a real below 2^24).
   const auto fc = ordered_sum<Sums<2>>("dem::contact_force_sum", nl.n_pairs, KOKKOS_LAMBDA(int k, Sums<2>& acc) {
     const real d = pair_overlap(k, pi, pj, s, r, h);
-    if (d >= 0) { acc.v[0] += kn * d; acc.v[1] += 1; }
+    if (d >= 0 && (!shared || cnt(k))) { acc.v[0] += kn * d; acc.v[1] += 1; }
   });
+  if (halo) {
+    double v[4] = {double(fsum), double(p.n), double(fc.v[0]), double(fc.v[1])};
+    add_ranks(halo, v);
+    if (v[3] == 0 || v[2] == 0) return 0;
+    return real((v[0] / v[1]) / (v[2] / v[3]));
+  }
   const real fcsum = fc.v[0], nc = fc.v[1];
   if (nc == 0 || fcsum == 0) return 0;
   return (fsum / p.n) / (fcsum / nc);
 }
 
-real max_relative_overlap(const Particles& p, const NeighborList& nl, const Cell& cell) {
+real max_relative_overlap(const Particles& p, const NeighborList& nl, const Cell& cell, const Halo* halo) {
   auto pi = nl.pair_i; auto pj = nl.pair_j; auto s = p.s; auto r = p.radius;
   const Mat2 h = cell.h;
   real mx = 0;
@@ -64,39 +84,76 @@ real max_relative_overlap(const Particles& p, const NeighborList& nl, const Cell
     const real d = pair_overlap(k, pi, pj, s, r, h);
     acc = dem::max(acc, d / dem::min(r(pi(k)), r(pj(k))));
   }, Kokkos::Max<real>(mx));
-  return mx;
+  return halo ? real(halo->comm().max(double(mx))) : mx;
 }
 
-Coordination coordination(const Particles& p, const NeighborList& nl, int min_contacts) {
-  auto pi = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nl.pair_i);
-  auto pj = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nl.pair_j);
-  auto touch = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nl.touching);
-  std::vector<int> deg(p.n, 0);
-  std::vector<std::vector<int>> adj(p.n);
-  Coordination out;
+Coordination coordination(const Particles& p, const NeighborList& nl, int min_contacts, const Halo* halo) {
+  const auto H = Kokkos::HostSpace();
+  auto pi = Kokkos::create_mirror_view_and_copy(H, nl.pair_i);
+  auto pj = Kokkos::create_mirror_view_and_copy(H, nl.pair_j);
+  auto touch = Kokkos::create_mirror_view_and_copy(H, nl.touching);
+  auto cnt = Kokkos::create_mirror_view_and_copy(H, nl.counted);
+  const bool shared = cnt.extent(0) > 0;
+  const int n = p.n, nloc = p.n_local();
+  // Degrees of the owned particles (all their pairs are local; a ghost's is its owner's).
+  std::vector<int> deg(size_t(nloc), 0);
+  std::vector<std::vector<int>> adj{size_t(nloc)};
+  int contacts = 0;
   for (int k = 0; k < nl.n_pairs; ++k)
     if (touch(k)) {
       ++deg[pi(k)]; ++deg[pj(k)];
       adj[pi(k)].push_back(pj(k)); adj[pj(k)].push_back(pi(k));
-      ++out.contacts;
+      contacts += !shared || cnt(k);
     }
-  out.z = p.n ? real(2) * out.contacts / p.n : 0;
   // Peel rattlers: removing one lowers its neighbours' counts, which may make them rattlers.
-  std::vector<char> removed(p.n, 0);
+  std::vector<char> removed(size_t(nloc), 0);
   std::vector<int> stack;
-  for (int i = 0; i < p.n; ++i) if (deg[i] < min_contacts) { removed[i] = 1; stack.push_back(i); }
-  while (!stack.empty()) {
-    const int i = stack.back(); stack.pop_back();
-    for (int j : adj[i])
-      if (!removed[j] && --deg[j] < min_contacts) { removed[j] = 1; stack.push_back(j); }
+  long removed_here = 0;
+  const auto remove = [&](int i) { removed[size_t(i)] = 1; stack.push_back(i); ++removed_here; };
+  const auto peel = [&] {
+    while (!stack.empty()) {
+      const int i = stack.back(); stack.pop_back();
+      for (int j : adj[size_t(i)])
+        if (j < n && !removed[size_t(j)] && --deg[size_t(j)] < min_contacts) remove(j);
+    }
+  };
+  for (int i = 0; i < n; ++i) if (deg[size_t(i)] < min_contacts) remove(i);
+  peel();
+  // Across ranks: the ghosts' flags from their owners, whose removal lowers the counts of
+  // owned neighbours here, until no rank removes any more.
+  if (halo) {
+    View1<int> flags("rattler_flags", nloc);
+    auto hf = Kokkos::create_mirror_view(flags);
+    for (;;) {
+      double more = double(removed_here);
+      removed_here = 0;
+      if (halo->comm().sum(more) == 0) break;
+      for (int i = 0; i < nloc; ++i) hf(i) = removed[size_t(i)];
+      Kokkos::deep_copy(flags, hf);
+      halo->update_ghosts(flags);
+      Kokkos::deep_copy(hf, flags);
+      for (int g = n; g < nloc; ++g)
+        if (hf(g) && !removed[size_t(g)]) {
+          removed[size_t(g)] = 1;
+          for (int i : adj[size_t(g)])
+            if (i < n && !removed[size_t(i)] && --deg[size_t(i)] < min_contacts) remove(i);
+        }
+      peel();
+    }
   }
-  for (char c : removed) out.rattlers += c;
+  int rattlers = 0, kept_links = 0;
+  for (int i = 0; i < n; ++i) rattlers += removed[size_t(i)];
   // Recount contacts between kept particles (simple and exact).
-  int kept_links = 0;
   for (int k = 0; k < nl.n_pairs; ++k)
-    if (touch(k) && !removed[pi(k)] && !removed[pj(k)]) ++kept_links;
-  const int kept = p.n - out.rattlers;
-  out.z_no_rattlers = kept > 0 ? real(2) * kept_links / kept : 0;
+    if (touch(k) && (!shared || cnt(k)) && !removed[size_t(pi(k))] && !removed[size_t(pj(k))]) ++kept_links;
+  double v[4] = {double(contacts), double(rattlers), double(kept_links), double(n)};
+  add_ranks(halo, v);
+  Coordination out;
+  out.contacts = int(v[0]);
+  out.rattlers = int(v[1]);
+  const double total = v[3], kept = total - v[1];
+  out.z = total > 0 ? real(2 * v[0] / total) : 0;
+  out.z_no_rattlers = kept > 0 ? real(2 * v[2] / kept) : 0;
   return out;
 }
 

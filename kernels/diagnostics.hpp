@@ -1,10 +1,13 @@
 // Whole-system reductions used by the drivers and the tests: energies, unbalanced
-// force, coordination with and without rattlers, overlap extremes.
+// force, coordination with and without rattlers, overlap extremes. With a halo (MPI),
+// over all ranks: each rank's part (the pairs it counts) combined in rank order.
 #pragma once
 #include "contact_law.hpp"
 #include "neighbor.hpp"
 
 namespace dem {
+
+class Halo;
 
 struct Energies {
   real kinetic_translation = 0;  // 1/2 m |h sdot|^2 (fluctuating velocity)
@@ -13,13 +16,15 @@ struct Energies {
   real total() const { return kinetic_translation + kinetic_rotation + elastic; }
 };
 
-Energies energies(const Particles& p, const NeighborList& nl, const Cell& cell, const ContactParams& c);
+Energies energies(const Particles& p, const NeighborList& nl, const Cell& cell, const ContactParams& c,
+                  const Halo* halo = nullptr);
 
 // Mean |F_i| over particles divided by the mean elastic normal force over contacts.
-real unbalanced_force(const Particles& p, const NeighborList& nl, const Cell& cell, const ContactParams& c);
+real unbalanced_force(const Particles& p, const NeighborList& nl, const Cell& cell, const ContactParams& c,
+                      const Halo* halo = nullptr);
 
 // Largest overlap relative to the smaller radius of its pair.
-real max_relative_overlap(const Particles& p, const NeighborList& nl, const Cell& cell);
+real max_relative_overlap(const Particles& p, const NeighborList& nl, const Cell& cell, const Halo* halo = nullptr);
 
 struct Coordination {
   int contacts = 0;
@@ -28,7 +33,9 @@ struct Coordination {
   int rattlers = 0;
 };
 // Rattlers: fewer than min_contacts contacts (3 frictionless, 2 frictional in 2D),
-// removed recursively. Uses the touching flags of the last force evaluation.
-Coordination coordination(const Particles& p, const NeighborList& nl, int min_contacts);
+// removed recursively (across ranks: rounds of local peeling and ghost flag exchange
+// until no rank removes more; the same fixed point). Uses the touching flags of the last
+// force evaluation.
+Coordination coordination(const Particles& p, const NeighborList& nl, int min_contacts, const Halo* halo = nullptr);
 
 }  // namespace dem

@@ -10,6 +10,13 @@ namespace dem {
 
 namespace {
 
+// The pair pass of lists shared with other ranks is compiled into MPI builds only.
+#ifdef DEM_MPI
+constexpr bool kMpi = true;
+#else
+constexpr bool kMpi = false;
+#endif
+
 struct PairSums {
   real st[4] = {0, 0, 0, 0};
   int contacts = 0, cohesive = 0, broken = 0;
@@ -95,8 +102,9 @@ void update_damping_scale(const ContactParams& c, const Particles& p, NeighborLi
 // force on pair_j(k). Blocks of kLoopBlock pairs: on the host each block's inputs are
 // gathered first, then the law (branch-free) runs as one SIMD loop whose per-pair stress
 // terms are summed by lane_sum; block_reduce adds the blocks' sums in block order
-// (whatever the thread count).
-template <class M>
+// (whatever the thread count). Shared: a list shared with other ranks, whose sums take
+// only the pairs this rank counts (NeighborList::counted).
+template <class M, bool Shared>
 PairSums pair_pass(const ContactParams& c, Particles& p, NeighborList& nl, const Cell& cell, real dt) {
   const Mat2 h = cell.h, hd = cell.hd;
   auto s_ = p.s; auto v_ = p.v; auto r_ = p.radius; auto omega_ = p.omega;
@@ -107,6 +115,7 @@ PairSums pair_pass(const ContactParams& c, Particles& p, NeighborList& nl, const
   const int ahead = nl.ahead;
   if (M::damping) update_damping_scale(c, p, nl);
   auto damp_ = nl.damping_scale;
+  auto counted_ = nl.counted;
   constexpr int B = kLoopBlock;
   return block_reduce<PairSums>(KernelNames<M>::pairs.c_str(), (np + B - 1) / B,
                                 KOKKOS_LAMBDA(int blk, PairSums& acc) {
@@ -120,6 +129,7 @@ PairSums pair_pass(const ContactParams& c, Particles& p, NeighborList& nl, const
     creal* ft = raw(ft_);
     const creal* damp = raw(damp_);
     int *coh = raw(coh_), *touching = raw(touching_);
+    const int* counted = Shared ? raw(counted_) : nullptr;
     // Everything the loop reads as locals (pointers, parameters), so that the compiler
     // sees loop invariants and vectorises.
     const ContactParams cp = c;
@@ -155,6 +165,11 @@ PairSums pair_pass(const ContactParams& c, Particles& p, NeighborList& nl, const
       st2[q] = f.f.y * kin.l.x; st3[q] = f.f.y * kin.l.y;
       fel[q] = f.fel;
       flags[q] = int(f.touching) | int(f.cohesive) << 1 | int(was_cohesive & !f.cohesive) << 2;
+      if constexpr (Shared) {
+        const real w = real(counted[k]);
+        st0[q] *= w; st1[q] *= w; st2[q] *= w; st3[q] *= w; fel[q] *= w;
+        flags[q] *= counted[k];
+      }
     }
     acc.st[0] += lane_sum<B>(st0, nk); acc.st[1] += lane_sum<B>(st1, nk);
     acc.st[2] += lane_sum<B>(st2, nk); acc.st[3] += lane_sum<B>(st3, nk);
@@ -258,7 +273,8 @@ ForceResult result(const PairSums& sums, const Sum2x2& kinetic, const Cell& cell
 template <class M, class After>
 ForceResult compute(const ContactParams& c, Particles& p, NeighborList& nl, const Cell& cell, real dt,
                     const After& after, real* d2max = nullptr) {
-  const PairSums sums = pair_pass<M>(c, p, nl, cell, dt);
+  const PairSums sums = kMpi && nl.counted.extent(0) ? pair_pass<M, kMpi>(c, p, nl, cell, dt)
+                                                     : pair_pass<M, false>(c, p, nl, cell, dt);
   const GatherSums g = gather_pass<M>(KernelNames<M>::gather.c_str(), p, nl, cell, after);
   if (d2max) *d2max = g.d2max;
   return result(sums, g.kinetic, cell);

@@ -6,16 +6,16 @@
 
 namespace dem {
 
-namespace {
-
 real max_radius(const Particles& p) {
   real rmax = 0;
   auto r = p.radius;
-  Kokkos::parallel_reduce("dem::max_radius", Kokkos::RangePolicy<ExecSpace>(0, p.n),
+  Kokkos::parallel_reduce("dem::max_radius", Kokkos::RangePolicy<ExecSpace>(0, p.n_local()),
                           KOKKOS_LAMBDA(int i, real& m) { m = dem::max(m, r(i)); },
                           Kokkos::Max<real>(rmax));
   return rmax;
 }
+
+namespace {
 
 // Visits every j > i within ri + rj + skin, in a deterministic order.
 template <class F>
@@ -39,15 +39,47 @@ KOKKOS_INLINE_FUNCTION void for_each_candidate(int i, const View2<real>& s, cons
     }
 }
 
+
+// History of the new pairs from a list shared with other ranks (see CarriedHistory).
+void carry_history(const CarriedHistory& c, const Particles& p, const View1<int>& pi, const View1<int>& pj,
+                   const View1<creal>& ft, const View1<int>& coh) {
+  auto gid = p.gid; auto prev = c.prev; auto ogid = c.old_gid;
+  auto ooff = c.old.offsets; auto opi = c.old.pair_i; auto opj = c.old.pair_j;
+  auto otoff = c.old.t_offsets; auto otp = c.old.t_pairs; auto oft = c.old.ft; auto ocoh = c.old.cohesive;
+  auto keys = c.keys; auto kft = c.ft; auto kcoh = c.cohesive;
+  const int n = p.n, nk = int(keys.extent(0));
+  const bool have_old = c.old.n_pairs > 0;
+  Kokkos::parallel_for("dem::history_carry", Kokkos::RangePolicy<ExecSpace>(0, int(pi.extent(0))), KOKKOS_LAMBDA(int k) {
+    const int i = pi(k), j = pj(k), gi = gid(i), gj = gid(j);
+    for (int pass = 0; pass < 2 && have_old; ++pass) {
+      const int me = pass == 0 ? i : j, other = pass == 0 ? gj : gi;
+      const int a = me < n ? prev(me) : -1;
+      if (a < 0) continue;
+      for (int q = ooff(a); q < ooff(a + 1); ++q)
+        if (ogid(opj(q)) == other) { ft(k) = oft(q); coh(k) = ocoh(q); return; }
+      for (int q = otoff(a); q < otoff(a + 1); ++q)
+        if (ogid(opi(otp(q))) == other) { ft(k) = oft(otp(q)); coh(k) = ocoh(otp(q)); return; }
+      return;  // `me` was owned here: its old pairs were all in the old list
+    }
+    const long long key = pair_key(gi, gj);
+    int lo = 0, hi = nk;
+    while (lo < hi) {
+      const int mid = (lo + hi) / 2;
+      if (keys(mid) < key) lo = mid + 1; else hi = mid;
+    }
+    if (lo < nk && keys(lo) == key) { ft(k) = kft(lo); coh(k) = kcoh(lo); }
+  });
+}
+
 }  // namespace
 
-void build_neighbors(NeighborList& nl, Particles& p, const Cell& cell, bool sort) {
-  const int n = p.n;
+void build_neighbors(NeighborList& nl, Particles& p, const Cell& cell, bool sort, const CarriedHistory* carried) {
+  const int n = p.n, n_local = p.n_local();
   nl.r_max = max_radius(p);
   bin_particles(p, cell, 2 * nl.r_max + nl.skin, nl.bins);
 
-  View1<int> perm("perm", n);  // new local index -> old local index
-  if (sort) {
+  View1<int> perm("perm", n_local);  // new local index -> old local index
+  if (sort && !carried) {
     Kokkos::deep_copy(perm, nl.bins.members);
     p.permute(perm);
     auto members = nl.bins.members; auto of = nl.bins.of; auto boff = nl.bins.offsets;
@@ -56,7 +88,7 @@ void build_neighbors(NeighborList& nl, Particles& p, const Cell& cell, bool sort
       for (int k = boff(b); k < boff(b + 1); ++k) { members(k) = k; of(k) = b; }
     });
   } else {
-    Kokkos::parallel_for("dem::perm_identity", Kokkos::RangePolicy<ExecSpace>(0, n),
+    Kokkos::parallel_for("dem::perm_identity", Kokkos::RangePolicy<ExecSpace>(0, n_local),
                          KOKKOS_LAMBDA(int i) { perm(i) = i; });
   }
 
@@ -85,7 +117,9 @@ void build_neighbors(NeighborList& nl, Particles& p, const Cell& cell, bool sort
   // History transfer: look the pair up in the old list, in either order.
   View1<creal> ft("ft", np);
   View1<int> coh("cohesive", np);
-  if (nl.n_pairs > 0) {
+  if (carried) {
+    carry_history(*carried, p, pi, pj, ft, coh);
+  } else if (nl.n_pairs > 0) {
     auto ooff = nl.offsets; auto oj = nl.pair_j; auto oft = nl.ft; auto ocoh = nl.cohesive;
     Kokkos::parallel_for("dem::history_transfer", Kokkos::RangePolicy<ExecSpace>(0, np), KOKKOS_LAMBDA(int k) {
       const int a = perm(pi(k)), b = perm(pj(k));
@@ -97,11 +131,12 @@ void build_neighbors(NeighborList& nl, Particles& p, const Cell& cell, bool sort
     });
   }
 
-  // Transpose: pairs grouped by their second member.
+  // Transpose: pairs grouped by their second member (ghosts included).
+  if (n_local != n) counts = View1<int>("nl_tcounts", n_local);
   Kokkos::deep_copy(counts, 0);
   Kokkos::parallel_for("dem::neighbor_tcount", Kokkos::RangePolicy<ExecSpace>(0, np),
                        KOKKOS_LAMBDA(int k) { Kokkos::atomic_fetch_add(&counts(pj(k)), 1); });
-  View1<int> toff("nl_toffsets", n + 1);
+  View1<int> toff("nl_toffsets", n_local + 1);
   exclusive_scan("dem::neighbor_tscan", counts, toff);
   Kokkos::deep_copy(counts, 0);
   View1<int> tp("t_pairs", np);
@@ -118,14 +153,21 @@ void build_neighbors(NeighborList& nl, Particles& p, const Cell& cell, bool sort
   nl.touching = View1<int>("touching", np);
   nl.fij = View2<creal>("fij", np);
   nl.ahead = -1;
+  nl.counted = View1<int>();
+  if (carried) {
+    nl.counted = View1<int>("counted", np);
+    auto cnt = nl.counted; auto gid = p.gid;
+    Kokkos::parallel_for("dem::pair_counted", Kokkos::RangePolicy<ExecSpace>(0, np), KOKKOS_LAMBDA(int k) {
+      cnt(k) = pj(k) < n || gid(pi(k)) < gid(pj(k));
+    });
+  }
   ++nl.version;
   nl.h_ref = cell.h;
   Kokkos::deep_copy(p.s_ref, p.s);
   ++nl.builds;
 }
 
-bool needs_rebuild(const NeighborList& nl, const Particles& p, const Cell& cell) {
-  if (nl.builds == 0) return true;
+real max_displacement2(const NeighborList& nl, const Particles& p) {
   const Mat2 h = nl.h_ref;
   auto s = p.s; auto sr = p.s_ref;
   real d2max = 0;
@@ -134,7 +176,12 @@ bool needs_rebuild(const NeighborList& nl, const Particles& p, const Cell& cell)
                             m = dem::max(m, displacement2(h, Vec2{s(i, 0), s(i, 1)}, Vec2{sr(i, 0), sr(i, 1)}));
                           },
                           Kokkos::Max<real>(d2max));
-  return skin_exhausted(nl, cell, d2max);
+  return d2max;
+}
+
+bool needs_rebuild(const NeighborList& nl, const Particles& p, const Cell& cell) {
+  if (nl.builds == 0) return true;
+  return skin_exhausted(nl, cell, max_displacement2(nl, p));
 }
 
 bool skin_exhausted(const NeighborList& nl, const Cell& cell, real d2max) {

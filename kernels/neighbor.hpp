@@ -35,14 +35,45 @@ struct NeighborList {
   View1<creal> damping_scale;
   long damping_version = -1;
   real damping_kn = 0, damping_rho = 0;
+  // A list shared with other ranks (MPI): an owned-ghost pair is evaluated by both of its
+  // particles' ranks (each for the force on its own particle, in the same order of the
+  // arithmetic: the same bits) and counted in sums (stress, contacts, bonds) by the one
+  // owning the smaller gid: counted(k) is 1 where this rank counts pair k. Empty when
+  // every pair is this process's alone.
+  View1<int> counted;
   // Changes whenever the pairs do (a build, a restore from a checkpoint): what caches of
   // per-pair values (damping_scale) are checked against.
   long version = 0;
 };
 
-// (Re)builds the list. With sort, particles are first reordered by bin (locality);
-// history follows the pairs through the reordering via global ids.
-void build_neighbors(NeighborList& nl, Particles& p, const Cell& cell, bool sort);
+// The pair history carried over a rebuild of a list shared with other ranks, where
+// particles were renumbered, and some arrived from or left for other ranks: by global
+// ids. A pair takes its history from the old list through a member this rank owned
+// before (that rank evaluated all of the member's pairs), else from the table of pairs
+// that came with arriving particles.
+struct CarriedHistory {
+  NeighborList old;          // the list before the rebuild (over the old local indices)
+  View1<int> old_gid;        // gid of each old local index (owned and ghost)
+  View1<int> prev;           // new owned index -> old local index, -1: arrived
+  View1<long long> keys;     // gid_lo << 32 | gid_hi, ascending, unique
+  View1<creal> ft;           // their tangential springs
+  View1<int> cohesive;       // and bond flags
+};
+KOKKOS_INLINE_FUNCTION long long pair_key(int a, int b) {
+  return a < b ? (static_cast<long long>(a) << 32) | b : (static_cast<long long>(b) << 32) | a;
+}
+
+// (Re)builds the list: pairs with a first member among the owned particles [0, p.n) and
+// a second among all local ones (ghosts included). With sort, particles are first
+// reordered by bin (locality); history follows the pairs through the reordering via
+// global ids. With carried (a list shared with other ranks: no sort here), history comes
+// from it and counted is set.
+void build_neighbors(NeighborList& nl, Particles& p, const Cell& cell, bool sort,
+                     const CarriedHistory* carried = nullptr);
+// Largest radius of the local particles (ghosts included).
+real max_radius(const Particles& p);
+// Largest squared displacement of an owned particle since the build, in the build's cell.
+real max_displacement2(const NeighborList& nl, const Particles& p);
 
 // True when some pair not in the list could now be within contact range: particle
 // displacements since the build plus the cell's deformation have used up the skin.

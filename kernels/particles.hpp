@@ -15,7 +15,11 @@ struct DiskMaterial {
 };
 
 struct Particles {
-  int n = 0;
+  int n = 0;                     // particles this process owns: indices [0, n)
+  // Ghosts (MPI): copies of other ranks' particles within the neighbour cutoff of this
+  // rank's region, at [n, n + n_ghost) of every array; only s, v, omega, radius and gid
+  // are meaningful there (what the pair pass reads).
+  int n_ghost = 0;
   View2<real> s, v, a, b;        // reduced position and its 1st..3rd time derivatives
   View2<real> s_ref;             // reduced position at the last neighbour rebuild
   View2<int> image;              // periodic image count: unwrapped s = s + image
@@ -37,6 +41,7 @@ struct Particles {
 
   // Reorders every per-particle array: new index k takes old index perm(k).
   void permute(const View1<int>& perm);
+  int n_local() const { return n + n_ghost; }
 
  private:
   template <class P, class F> static void fields(P& p, F& f) {

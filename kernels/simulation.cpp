@@ -2,19 +2,46 @@
 
 #include <cmath>
 
+#include "halo.hpp"
+
 namespace dem {
 
 using Range = Kokkos::RangePolicy<ExecSpace>;
 
-void Simulation::rebuild_if_needed(real d2max) {
-  if (d2max < 0 ? needs_rebuild(nl, p, cell) : skin_exhausted(nl, cell, d2max))
-    build_neighbors(nl, p, cell, sort_every > 0 && nl.builds % sort_every == 0);
+namespace {
+// The force result over all ranks: every rank's sums, added in rank order.
+void add_ranks(const Halo& halo, ForceResult& r) {
+  double v[12] = {r.stress_contact.xx, r.stress_contact.xy, r.stress_contact.yx, r.stress_contact.yy,
+                  r.stress_kinetic.xx, r.stress_kinetic.xy, r.stress_kinetic.yx, r.stress_kinetic.yy,
+                  double(r.contacts), double(r.cohesive), double(r.broken), r.fn_sum};
+  halo.comm().sum(v, 12);
+  r.stress_contact = {real(v[0]), real(v[1]), real(v[2]), real(v[3])};
+  r.stress_kinetic = {real(v[4]), real(v[5]), real(v[6]), real(v[7])};
+  r.contacts = int(v[8]); r.cohesive = int(v[9]); r.broken = int(v[10]); r.fn_sum = real(v[11]);
 }
+}  // namespace
+
+void Simulation::rebuild_if_needed(real d2max) {
+  const bool sort = sort_every > 0 && nl.builds % sort_every == 0;
+  if (!halo) {
+    if (d2max < 0 ? needs_rebuild(nl, p, cell) : skin_exhausted(nl, cell, d2max)) build_neighbors(nl, p, cell, sort);
+    return;
+  }
+  // Every rank decides on the largest displacement over all ranks: the same decision.
+  if (nl.builds > 0 && d2max < 0) d2max = max_displacement2(nl, p);
+  if (nl.builds == 0 || skin_exhausted(nl, cell, real(halo->comm().max(double(d2max)))))
+    halo->rebuild(p, nl, cell, sort);
+  else
+    halo->update_ghosts(p);
+}
+
+long Simulation::particles() const { return halo ? long(halo->comm().sum(double(p.n))) : long(p.n); }
 
 void Simulation::initialize() {
   nl.builds = 0;
   rebuild_if_needed(-1);
   last = compute_forces(model, contact, p, nl, cell, 0);
+  if (halo) add_ranks(*halo, last);
   bonds_broken += last.broken;
   // The kernels of a model without friction (cohesion) leave the springs (bond flags) as
   // they were: cleared here, a later stage with friction (cohesion) starts from none
@@ -48,6 +75,7 @@ real Simulation::advance(real predicted_d2max, bool predict_next) {
   real d2max_next = -1;
   last = predict_next ? compute_forces_correct_and_predict(model, contact, p, nl, cell, dt, scheme, rotates(), d2max_next)
                       : compute_forces_and_correct(model, contact, p, nl, cell, dt, scheme, rotates());
+  if (halo) add_ranks(*halo, last);
   bonds_broken += last.broken;
   complete_cell(scheme, cell, last.stress(), dt);
   ++steps;
@@ -62,7 +90,14 @@ int Simulation::make_contacts_cohesive() {
     coh(k) = touching(k);
     c += touching(k);
   }, n);
-  return n;
+  if (!halo) return n;
+  // Each shared pair once: by the rank that counts it.
+  auto cnt = nl.counted;
+  int counted = 0;
+  Kokkos::parallel_reduce("dem::count_cohesive", Range(0, nl.n_pairs), KOKKOS_LAMBDA(int k, int& c) {
+    c += touching(k) * cnt(k);
+  }, counted);
+  return int(halo->comm().sum(double(counted)));
 }
 
 real Simulation::contact_time() const {
@@ -71,6 +106,7 @@ real Simulation::contact_time() const {
   Kokkos::parallel_reduce("dem::min_radius", Range(0, p.n), KOKKOS_LAMBDA(int i, real& acc) {
     acc = dem::min(acc, r(i));
   }, Kokkos::Min<real>(rmin));
+  if (halo) rmin = real(halo->comm().min(double(rmin)));
   return real(M_PI) * std::sqrt(p.material.mass(rmin) / 2 / contact.kn);
 }
 

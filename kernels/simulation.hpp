@@ -1,11 +1,15 @@
 // One periodic DEM system: particles, cell, neighbour list, contact model and the
 // time-step loop (predict, rebuild if needed, forces, correct).
 #pragma once
+#include <memory>
+
 #include "diagnostics.hpp"
 #include "force.hpp"
 #include "integrator.hpp"
 
 namespace dem {
+
+class Halo;
 
 class Simulation {
  public:
@@ -20,7 +24,11 @@ class Simulation {
   long steps = 0;
   real time = 0;
   long bonds_broken = 0;
-  ForceResult last;     // from the latest force evaluation
+  ForceResult last;     // from the latest force evaluation (over all ranks)
+  // Set when the particles are spread over ranks (MPI, see distribute.hpp): p holds this
+  // rank's share and its ghosts; rebuilds, forces and reductions go through it. Null: this
+  // process holds every particle.
+  std::shared_ptr<Halo> halo;
 
   // Builds the neighbour list and evaluates forces so that accelerations are
   // consistent with the state before the first step. Clears the tangential springs if
@@ -37,6 +45,8 @@ class Simulation {
   // Smallest binary contact period pi sqrt(m_eff,min / kn).
   real contact_time() const;
   bool rotates() const { return model.rotation && model.friction; }
+  // Particles over all ranks.
+  long particles() const;
 
  private:
   // d2max: largest squared displacement since the neighbour build (< 0: compute it).

@@ -218,3 +218,9 @@ if(TARGET dem_protocol)
   target_link_libraries(dem_protocol_tests PRIVATE dem_protocol GTest::gtest)
   gtest_discover_tests(dem_protocol_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OMP_PROC_BIND=false")
 endif()
+
+# MPI (DEM_MPI): the decomposition's tests on 1, 2 and 4 ranks (oversubscribed: CI has
+# two cores), one OpenMP thread a rank.
+if(DEM_MPI)
+  add_subdirectory(mpi)
+endif()

@@ -1,0 +1,112 @@
+#include "comm.hpp"
+
+#include <algorithm>
+#include <climits>
+#include <stdexcept>
+
+namespace dem {
+
+#ifdef DEM_MPI
+
+namespace {
+void check(int err, const char* what) {
+  if (err != MPI_SUCCESS) throw std::runtime_error(std::string("MPI error in ") + what);
+}
+int count_of(size_t n) {
+  if (n > size_t(INT_MAX)) throw std::runtime_error("MPI message beyond 2^31 values");
+  return int(n);
+}
+}  // namespace
+
+Comm::Comm(MPI_Comm c) : comm_(c) {
+  MPI_Comm_rank(c, &rank_);
+  MPI_Comm_size(c, &size_);
+}
+
+void Comm::sum(double* v, int n) const {
+  if (size_ == 1) return;
+  std::vector<double> all(size_t(n) * size_t(size_));
+  check(MPI_Allgather(v, n, MPI_DOUBLE, all.data(), n, MPI_DOUBLE, comm_), "Allgather");
+  for (int k = 0; k < n; ++k) {
+    double s = 0;
+    for (int r = 0; r < size_; ++r) s += all[size_t(r) * size_t(n) + size_t(k)];
+    v[k] = s;
+  }
+}
+
+double Comm::max(double x) const {
+  if (size_ == 1) return x;
+  double m = x;
+  check(MPI_Allreduce(&x, &m, 1, MPI_DOUBLE, MPI_MAX, comm_), "Allreduce");
+  return m;
+}
+
+std::vector<double> Comm::sendrecv(const std::vector<double>& send, int to, int from) const {
+  if (to == rank_ && from == rank_) return send;
+  int ns = count_of(send.size()), nr = 0;
+  check(MPI_Sendrecv(&ns, 1, MPI_INT, to, 1, &nr, 1, MPI_INT, from, 1, comm_, MPI_STATUS_IGNORE), "Sendrecv");
+  std::vector<double> recv(static_cast<size_t>(nr));
+  check(MPI_Sendrecv(send.data(), ns, MPI_DOUBLE, to, 2, recv.data(), nr, MPI_DOUBLE, from, 2, comm_,
+                     MPI_STATUS_IGNORE), "Sendrecv");
+  return recv;
+}
+
+void Comm::sendrecv(const double* send, int ns, int to, double* recv, int nr, int from) const {
+  if (to == rank_ && from == rank_) { std::copy(send, send + ns, recv); return; }
+  check(MPI_Sendrecv(send, ns, MPI_DOUBLE, to, 3, recv, nr, MPI_DOUBLE, from, 3, comm_, MPI_STATUS_IGNORE),
+        "Sendrecv");
+}
+
+std::vector<double> Comm::alltoallv(const std::vector<std::vector<double>>& send) const {
+  std::vector<int> sc(static_cast<size_t>(size_)), rc(static_cast<size_t>(size_)), sd(static_cast<size_t>(size_)), rd(static_cast<size_t>(size_));
+  std::vector<double> flat;
+  for (int r = 0; r < size_; ++r) {
+    sc[size_t(r)] = count_of(send[size_t(r)].size());
+    sd[size_t(r)] = count_of(flat.size());
+    flat.insert(flat.end(), send[size_t(r)].begin(), send[size_t(r)].end());
+  }
+  check(MPI_Alltoall(sc.data(), 1, MPI_INT, rc.data(), 1, MPI_INT, comm_), "Alltoall");
+  size_t total = 0;
+  for (int r = 0; r < size_; ++r) { rd[size_t(r)] = count_of(total); total += size_t(rc[size_t(r)]); }
+  std::vector<double> recv(total);
+  check(MPI_Alltoallv(flat.data(), sc.data(), sd.data(), MPI_DOUBLE, recv.data(), rc.data(), rd.data(), MPI_DOUBLE,
+                      comm_), "Alltoallv");
+  return recv;
+}
+
+std::vector<double> Comm::gather(const std::vector<double>& v) const {
+  const int n = count_of(v.size());
+  std::vector<int> counts(static_cast<size_t>(size_)), displ(static_cast<size_t>(size_));
+  check(MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm_), "Gather");
+  std::vector<double> all;
+  if (rank_ == 0) {
+    size_t total = 0;
+    for (int r = 0; r < size_; ++r) { displ[size_t(r)] = count_of(total); total += size_t(counts[size_t(r)]); }
+    all.resize(total);
+  }
+  check(MPI_Gatherv(v.data(), n, MPI_DOUBLE, all.data(), counts.data(), displ.data(), MPI_DOUBLE, 0, comm_),
+        "Gatherv");
+  return all;
+}
+
+void Comm::broadcast(std::vector<double>& v) const {
+  if (size_ == 1) return;
+  long n = long(v.size());
+  check(MPI_Bcast(&n, 1, MPI_LONG, 0, comm_), "Bcast");
+  v.resize(size_t(n));
+  check(MPI_Bcast(v.data(), count_of(v.size()), MPI_DOUBLE, 0, comm_), "Bcast");
+}
+
+#else  // one rank: every exchange is with this rank
+
+void Comm::sum(double*, int) const {}
+double Comm::max(double x) const { return x; }
+std::vector<double> Comm::sendrecv(const std::vector<double>& send, int, int) const { return send; }
+void Comm::sendrecv(const double* send, int ns, int, double* recv, int, int) const { std::copy(send, send + ns, recv); }
+std::vector<double> Comm::alltoallv(const std::vector<std::vector<double>>& send) const { return send.at(0); }
+std::vector<double> Comm::gather(const std::vector<double>& v) const { return v; }
+void Comm::broadcast(std::vector<double>&) const {}
+
+#endif
+
+}  // namespace dem

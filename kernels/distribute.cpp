@@ -1,0 +1,140 @@
+#include "distribute.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <unordered_map>
+
+#include "halo.hpp"
+
+namespace dem {
+
+void distribute(Simulation& sim, const Comm& comm, int px, int py) {
+  if (comm.size() == 1) return;
+  const real rc = 2 * max_radius(sim.p) + sim.nl.skin;
+  Decomposition g;
+  if (px > 0 && py > 0) {
+    if (px * py != comm.size())
+      throw std::runtime_error("decomposition " + std::to_string(px) + " x " + std::to_string(py) + " needs " +
+                               std::to_string(px * py) + " ranks, the run has " + std::to_string(comm.size()));
+    g = Decomposition::grid(px, py, comm.rank());
+  } else {
+    g = choose_grid(comm.size(), sim.cell, rc, comm.rank());
+  }
+  sim.halo = std::make_shared<Halo>(comm, g);
+  sim.halo->adopt(sim.p, sim.nl, sim.cell);
+}
+
+namespace {
+
+template <class V> constexpr int components() { return V::rank == 2 ? 2 : 1; }
+
+// A pair's history and last force as gathered: (gid_lo, gid_hi, ft, cohesive, touching,
+// force on gid_hi x, y).
+constexpr int kPairWidth = 7;
+
+}  // namespace
+
+Simulation gather(const Simulation& sim) {
+  if (!sim.halo) return sim;
+  const Comm& comm = sim.halo->comm();
+  const int n = sim.p.n;
+  Simulation g;
+  g.cell = sim.cell; g.contact = sim.contact; g.model = sim.model; g.scheme = sim.scheme; g.dt = sim.dt;
+  g.sort_every = sim.sort_every; g.steps = sim.steps; g.time = sim.time; g.bonds_broken = sim.bonds_broken;
+  g.last = sim.last;
+  g.nl.skin = sim.nl.skin;
+  // Particles: each field's owned rows from every rank, placed by gid.
+  const auto H = Kokkos::HostSpace();
+  auto gid = Kokkos::create_mirror_view_and_copy(H, sim.p.gid);
+  std::vector<double> gids(gid.data(), gid.data() + n);
+  const std::vector<double> all_gids = comm.gather(gids);
+  const int N = int(all_gids.size());
+  if (comm.rank() == 0) {
+    g.p = Particles(N);
+    g.p.material = sim.p.material;
+  }
+  sim.p.for_each_field([&](const char* name, const auto& view) {
+    using V = std::decay_t<decltype(view)>;
+    constexpr int C = components<V>();
+    auto h = Kokkos::create_mirror_view_and_copy(H, view);
+    std::vector<double> mine(size_t(n) * C);
+    for (int i = 0; i < n; ++i)
+      for (int c = 0; c < C; ++c) {
+        if constexpr (C == 2) mine[size_t(i) * C + size_t(c)] = double(h(i, c));
+        else mine[size_t(i)] = double(h(i));
+      }
+    const std::vector<double> all = comm.gather(mine);
+    if (comm.rank() != 0) return;
+    g.p.for_each_field([&](const char* gname, auto& gview) {
+      using G = std::decay_t<decltype(gview)>;
+      if (std::string(gname) != name) return;
+      if constexpr (std::is_same_v<G, V>) {
+        auto gh = Kokkos::create_mirror_view(gview);
+        for (int k = 0; k < N; ++k) {
+          const int at = int(all_gids[size_t(k)]);
+          if (at < 0 || at >= N) throw std::runtime_error("gather: global ids are not 0 .. N-1");
+          for (int c = 0; c < C; ++c) {
+            if constexpr (C == 2) gh(at, c) = typename G::value_type(all[size_t(k) * C + size_t(c)]);
+            else gh(at) = typename G::value_type(all[size_t(k)]);
+          }
+        }
+        Kokkos::deep_copy(gview, gh);
+      }
+    });
+  });
+  // Pairs with a history or a force: those this rank counts.
+  std::vector<double> pairs;
+  {
+    const auto& nl = sim.nl;
+    auto pi = Kokkos::create_mirror_view_and_copy(H, nl.pair_i);
+    auto pj = Kokkos::create_mirror_view_and_copy(H, nl.pair_j);
+    auto ft = Kokkos::create_mirror_view_and_copy(H, nl.ft);
+    auto coh = Kokkos::create_mirror_view_and_copy(H, nl.cohesive);
+    auto touch = Kokkos::create_mirror_view_and_copy(H, nl.touching);
+    auto fij = Kokkos::create_mirror_view_and_copy(H, nl.fij);
+    auto cnt = Kokkos::create_mirror_view_and_copy(H, nl.counted);
+    for (int k = 0; k < nl.n_pairs; ++k) {
+      if (!cnt(k) || (ft(k) == 0 && !coh(k) && !touch(k))) continue;
+      const int a = gid(pi(k)), b = gid(pj(k));
+      const double sign = b > a ? 1 : -1;  // fij: the force on pair_j
+      pairs.insert(pairs.end(), {double(std::min(a, b)), double(std::max(a, b)), double(ft(k)), double(coh(k)),
+                                 double(touch(k)), sign * double(fij(k, 0)), sign * double(fij(k, 1))});
+    }
+  }
+  const std::vector<double> all_pairs = comm.gather(pairs);
+  if (comm.rank() != 0) return Simulation{};
+  build_neighbors(g.nl, g.p, g.cell, false);
+  g.nl.builds = sim.nl.builds;
+  std::unordered_map<long long, size_t> at;
+  for (size_t k = 0; k + kPairWidth <= all_pairs.size(); k += kPairWidth)
+    at.emplace(pair_key(int(all_pairs[k]), int(all_pairs[k + 1])), k);
+  auto pi = Kokkos::create_mirror_view_and_copy(H, g.nl.pair_i);
+  auto pj = Kokkos::create_mirror_view_and_copy(H, g.nl.pair_j);
+  auto ggid = Kokkos::create_mirror_view_and_copy(H, g.p.gid);
+  auto ft = Kokkos::create_mirror_view(g.nl.ft);
+  auto coh = Kokkos::create_mirror_view(g.nl.cohesive);
+  auto touch = Kokkos::create_mirror_view(g.nl.touching);
+  auto fij = Kokkos::create_mirror_view(g.nl.fij);
+  size_t found = 0;
+  for (int k = 0; k < g.nl.n_pairs; ++k) {
+    const int a = ggid(pi(k)), b = ggid(pj(k));
+    const auto it = at.find(pair_key(a, b));
+    ft(k) = 0; coh(k) = 0; touch(k) = 0; fij(k, 0) = fij(k, 1) = 0;
+    if (it == at.end()) continue;
+    const double* e = &all_pairs[it->second];
+    const double sign = b > a ? 1 : -1;
+    ft(k) = creal(e[2]); coh(k) = int(e[3]); touch(k) = int(e[4]);
+    fij(k, 0) = creal(sign * e[5]); fij(k, 1) = creal(sign * e[6]);
+    ++found;
+  }
+  if (found != at.size())
+    throw std::runtime_error("gather: " + std::to_string(at.size() - found) +
+                             " pairs with a history are beyond the neighbour cutoff of the gathered list");
+  Kokkos::deep_copy(g.nl.ft, ft); Kokkos::deep_copy(g.nl.cohesive, coh);
+  Kokkos::deep_copy(g.nl.touching, touch); Kokkos::deep_copy(g.nl.fij, fij);
+  return g;
+}
+
+}  // namespace dem
