@@ -1,6 +1,7 @@
 // dem-biaxial: runs a scene (a sample and a list of stages: docs/scene.md) and writes
 // results and figures into an output folder; --resume continues an interrupted run
-// from its checkpoint.
+// from its checkpoint. Built with DEM_MPI, `mpirun -np P dem-biaxial SCENE` spreads the
+// particles over P ranks (docs/mpi.md).
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -12,12 +13,42 @@
 
 #include "build_info.hpp"
 #include "checkpoint.hpp"
+#include "comm.hpp"
 #include "run.hpp"
 #include "scene.hpp"
 #include "signals.hpp"
 #include "types.hpp"
 
+namespace {
+
+#ifdef DEM_MPI
+struct Ranks {
+  Ranks(int* argc, char*** argv) { MPI_Init(argc, argv); }
+  ~Ranks() { MPI_Finalize(); }
+  dem::Comm world() const { return dem::Comm(MPI_COMM_WORLD); }
+};
+// An error on one rank while the others wait in a collective: stop them all (never a hang).
+[[noreturn]] void abort_all(const dem::Comm& comm, const std::string& what) {
+  std::cerr << "\nerror on rank " << comm.rank() << " of " << comm.size() << ": " << what << "\n" << std::flush;
+  MPI_Abort(MPI_COMM_WORLD, 1);
+  std::abort();
+}
+#else
+struct Ranks {
+  Ranks(int*, char***) {}
+  dem::Comm world() const { return {}; }
+};
+[[noreturn]] void abort_all(const dem::Comm&, const std::string&) { std::abort(); }
+#endif
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  const Ranks ranks(&argc, &argv);
+  const dem::Comm world = ranks.world();
+  // Errors that every rank meets alike (the scene, the checkpoint) are printed by rank 0.
+  static std::ostream silent(nullptr);
+  std::ostream& err = world.rank() == 0 ? std::cerr : silent;
   CLI::App cli{"dem-biaxial: periodic 2D DEM cell test (a scene's stages: shaking, compression, biaxial, shear, ...)"};
   std::string scene_file, outdir, resume;
   int threads = 0;
@@ -47,7 +78,7 @@ int main(int argc, char** argv) {
       scene = app::load_scene(scene_file);
     }
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    err << "error: " << e.what() << "\n";
     return 2;
   }
   if (check) return 0;
@@ -79,17 +110,18 @@ int main(int argc, char** argv) {
     const std::string script = std::string(DEM_SOURCE_DIR) + "/scripts/figures.py";
     if (std::filesystem::exists(script)) opt.figure_script = script;
     if (std::filesystem::exists("/usr/bin/python3")) opt.python = "/usr/bin/python3";
-    rc = app::run_biaxial(scene, opt);
+    rc = app::run_biaxial(scene, opt, world);
   } catch (const app::Interrupted& e) {
-    std::cerr << "\n" << e.what() << "\n";
+    err << "\n" << e.what() << "\n";
     rc = 128 + e.signal;
   } catch (const app::SceneError& e) {
-    std::cerr << "\nerror: " << e.what() << "\n";
+    err << "\nerror: " << e.what() << "\n";
     rc = 2;
   } catch (const app::ckpt::CheckpointError& e) {
-    std::cerr << "\nerror: " << e.what() << "\n";
+    err << "\nerror: " << e.what() << "\n";
     rc = 2;
   } catch (const std::exception& e) {
+    if (world.size() > 1) abort_all(world, e.what());
     std::cerr << "\nerror: " << e.what() << "\n";
     rc = 1;
   }

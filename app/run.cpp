@@ -11,7 +11,9 @@
 #include <fmt/format.h>
 
 #include "checkpoint.hpp"
+#include "distribute.hpp"
 #include "files.hpp"
+#include "halo.hpp"
 #include "kernel_timer.hpp"
 #include "measures.hpp"
 #include "sample.hpp"
@@ -67,12 +69,14 @@ std::vector<Row> get_rows(const ckpt::Records& r, const std::string& what) {
 
 class Runner : public protocol::Sink {
  public:
-  Runner(const Scene& sc, const RunOptions& opt)
-      : sc_(sc), opt_(opt), protocol_(sim_, run_, sc.units, sc.sample.seed), start_(Clock::now()),
-        last_progress_(start_), tty_(isatty(STDERR_FILENO)) {}
+  Runner(const Scene& sc, const RunOptions& opt, const dem::Comm& comm)
+      : sc_(sc), opt_(opt), comm_(comm), root_(comm.rank() == 0), protocol_(sim_, run_, sc.units, sc.sample.seed),
+        start_(Clock::now()), last_progress_(start_), tty_(root_ && isatty(STDERR_FILENO)) {}
 
   int run() {
     // Everything that can fail on bad input happens before the output folder is touched.
+    // Every rank sets up the whole system (the same on each), then keeps its share; only
+    // rank 0 writes.
     if (opt_.resume) {
       restore(*opt_.resume);
     } else {
@@ -84,17 +88,22 @@ class Runner : public protocol::Sink {
       }
       configure_numerics();
     }
-    ensure_writable_dir(opt_.outdir);
-    ensure_writable_dir(opt_.outdir + "/state");
-    log_.open(opt_.outdir + "/run.log", std::ios::app);
-    if (!log_) throw std::runtime_error(opt_.outdir + "/run.log: cannot open for writing");
-    log_ << early_log_ << std::flush;
+    particles_ = sim_.p.n;
+    dem::distribute(sim_, comm_);
+    if (comm_.size() > 1) log(fmt::format("{} ranks, a {} x {} grid of the cell", comm_.size(), grid().px, grid().py));
+    if (root_) {
+      ensure_writable_dir(opt_.outdir);
+      ensure_writable_dir(opt_.outdir + "/state");
+      log_.open(opt_.outdir + "/run.log", std::ios::app);
+      if (!log_) throw std::runtime_error(opt_.outdir + "/run.log: cannot open for writing");
+      log_ << early_log_ << std::flush;
+    }
     if (!opt_.resume && run_.frame.s0.empty()) run_.frame.h_ref = sim_.cell.h;
     // timeseries.csv is appended to row by row; a resumed run first cuts it back to the
     // rows of its checkpoint.
     std::string csv = csv_header();
     for (const Row& r : run_.rows) csv += csv_line(r);
-    write_atomic(timeseries_path(), csv);
+    if (root_) write_atomic(timeseries_path(), csv);
     last_checkpoint_ = Clock::now();
     if (opt_.profile) dem::profile::start();
     const Clock::time_point stepping = Clock::now();
@@ -106,21 +115,27 @@ class Runner : public protocol::Sink {
 
   // --- the protocol's sink ----------------------------------------------------
   void row(const Row& r) override {
+    if (!root_) return;
     std::ofstream f(timeseries_path(), std::ios::app | std::ios::binary);
     f << csv_line(r);
     if (!f.flush()) throw std::runtime_error(timeseries_path() + ": write failed");
   }
-  void state(const std::string& label) override { write_state(opt_.outdir + "/state", label, sim_, run_.frame); }
+  void state(const std::string& label) override {
+    whole([&](const dem::Simulation& all) { write_state(opt_.outdir + "/state", label, all, run_.frame); });
+  }
   void stage_end() override { checkpoint(); }
   long step_period() const override { return sc_.checkpoint_steps; }
 
   // After every batch of steps: a checkpoint when one is due or a stop was requested.
   void step_done() override {
-    const int sig = stop_signal();
     const bool due_steps = sc_.checkpoint_steps > 0 && sim_.steps % sc_.checkpoint_steps == 0;
-    const bool due_time = sc_.checkpoint_minutes > 0 &&
-                          std::chrono::duration<double>(Clock::now() - last_checkpoint_).count() >=
-                              60 * sc_.checkpoint_minutes;
+    bool due_time = sc_.checkpoint_minutes > 0 &&
+                    std::chrono::duration<double>(Clock::now() - last_checkpoint_).count() >=
+                        60 * sc_.checkpoint_minutes;
+    // Signals and clocks differ between ranks: every rank takes the largest (one number).
+    const int code = int(comm_.max(double(2 * stop_signal() + int(due_time))));
+    const int sig = code / 2;
+    due_time = code % 2;
     if (!(sig || due_steps || due_time)) return;
     checkpoint();
     if (sig)
@@ -138,6 +153,7 @@ class Runner : public protocol::Sink {
   }
 
   void log(const std::string& msg) override {
+    if (!root_) return;
     if (tty_) std::fprintf(stderr, "\r\033[K");
     std::fprintf(stderr, "%s\n", msg.c_str());
     if (log_.is_open()) log_ << msg << "\n" << std::flush;
@@ -146,11 +162,12 @@ class Runner : public protocol::Sink {
 
   // A line redrawn on a terminal; a log line every progress_seconds otherwise.
   void progress(const std::string& what, double fraction) override {
+    if (!root_) return;
     const auto now = Clock::now();
     const double period = tty_ ? 0.5 : sc_.progress_seconds;
     if (std::chrono::duration<double>(now - last_progress_).count() < period) return;
     const double wall = std::chrono::duration<double>(now - start_).count();
-    const double rate = double(sim_.steps - progress_steps_) * sim_.p.n /
+    const double rate = double(sim_.steps - progress_steps_) * particles_ /
                         std::max(1e-9, std::chrono::duration<double>(now - last_progress_).count());
     last_progress_ = now;
     progress_steps_ = sim_.steps;
@@ -175,6 +192,18 @@ class Runner : public protocol::Sink {
   std::string timeseries_path() const { return opt_.outdir + "/timeseries.csv"; }
   std::string stage_name() const {
     return run_.stage < int(sc_.stages.size()) ? sc_.stages[size_t(run_.stage)].name : "done";
+  }
+
+  const dem::Decomposition& grid() const {
+    static const dem::Decomposition one;
+    return sim_.halo ? sim_.halo->grid() : one;
+  }
+  // f on the whole system: this process's simulation, or over ranks the one gathered
+  // on rank 0 (collective; f runs on rank 0 only).
+  template <class F> void whole(F&& f) {
+    if (!sim_.halo) return f(sim_);
+    const dem::Simulation all = dem::gather(sim_);
+    if (root_) f(all);
   }
 
   // --- setup -----------------------------------------------------------------
@@ -274,7 +303,8 @@ class Runner : public protocol::Sink {
   // --- checkpoints -------------------------------------------------------------
   void checkpoint() {
     ckpt::Records r;
-    put_simulation(r, sim_, run_.frame);
+    whole([&](const dem::Simulation& all) { put_simulation(r, all, run_.frame); });
+    if (!root_) return;
     r.put_text("run.scene", sc_.text);
     r.put_text("run.scene_file", sc_.file);
     r.put_text("run.backend", dem::ExecSpace::name());
@@ -338,6 +368,7 @@ class Runner : public protocol::Sink {
   // written as profile.csv.
   void write_profile(double wall) {
     dem::profile::stop();
+    if (!root_) return;
     const auto times = dem::profile::kernel_times();
     std::string table = dem::profile::table(times, wall);
     table.pop_back();  // log() ends the line
@@ -346,19 +377,21 @@ class Runner : public protocol::Sink {
   }
 
   void finish() {
+    if (!root_) return;
     if (tty_) std::fprintf(stderr, "\r\033[K");
     const double wall = wall_seconds();
     SummaryFields sum = result_fields(sc_, run_);
-    sum.insert(sum.end(), {{"particles", int64_t(sim_.p.n)}, {"wall_seconds", wall}, {"steps", int64_t(sim_.steps)},
+    sum.insert(sum.end(), {{"particles", int64_t(particles_)}, {"wall_seconds", wall}, {"steps", int64_t(sim_.steps)},
                            {"dt", double(sim_.dt) / sc_.units.time()},
-                           {"particle_steps_per_second", wall > 0 ? double(sim_.steps) * sim_.p.n / wall : 0.0},
+                           {"particle_steps_per_second", wall > 0 ? double(sim_.steps) * particles_ / wall : 0.0},
+                           {"ranks", int64_t(comm_.size())},
                            {"backend", std::string(dem::ExecSpace::name())},
                            {"threads", int64_t(dem::ExecSpace().concurrency())},
                            {"real", std::string(sizeof(real) == 4 ? "float" : sizeof(dem::creal) == 4 ? "mixed" : "double")},
                            {"scene_file", sc_.file}});
     write_atomic(opt_.outdir + "/summary.json", summary_json(sum, sc_));
     log(fmt::format("done: {} steps, {:.1f} s wall, {:.3g} particle-steps/s; results in {}", sim_.steps, wall,
-                    double(sim_.steps) * sim_.p.n / wall, opt_.outdir));
+                    double(sim_.steps) * particles_ / wall, opt_.outdir));
     if (opt_.figures && !opt_.figure_script.empty()) {
       const std::string cmd = opt_.python + " '" + opt_.figure_script + "' '" + opt_.outdir + "'";
       if (std::system(cmd.c_str()) != 0) log("warning: figure generation failed (" + cmd + ")");
@@ -367,6 +400,9 @@ class Runner : public protocol::Sink {
 
   const Scene& sc_;
   const RunOptions& opt_;
+  dem::Comm comm_;
+  bool root_ = true;                  // rank 0: writes the outputs and the log
+  long particles_ = 0;                // over all ranks
   dem::Simulation sim_;
   protocol::RunState run_;
   protocol::Protocol protocol_;
@@ -383,8 +419,8 @@ class Runner : public protocol::Sink {
 
 }  // namespace
 
-int run_biaxial(const Scene& scene, const RunOptions& opt) {
-  Runner r(scene, opt);
+int run_biaxial(const Scene& scene, const RunOptions& opt, const dem::Comm& comm) {
+  Runner r(scene, opt, comm);
   return r.run();
 }
 

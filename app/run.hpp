@@ -5,6 +5,7 @@
 #include <string>
 
 #include "checkpoint_format.hpp"
+#include "comm.hpp"
 #include "scene.hpp"
 
 namespace app {
@@ -21,7 +22,8 @@ struct RunOptions {
 // Where a run keeps its checkpoint.
 inline std::string checkpoint_path(const std::string& outdir) { return outdir + "/checkpoint.bin"; }
 
-// Returns the process exit code.
-int run_biaxial(const Scene& scene, const RunOptions& opt);
+// Returns the process exit code. Over several ranks (comm), each runs its share of the
+// particles and rank 0 writes.
+int run_biaxial(const Scene& scene, const RunOptions& opt, const dem::Comm& comm = dem::Comm());
 
 }  // namespace app

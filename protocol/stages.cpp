@@ -8,6 +8,8 @@
 
 #include <fmt/format.h>
 
+#include "distribute.hpp"
+#include "halo.hpp"
 #include "measures.hpp"
 
 namespace protocol {
@@ -196,10 +198,11 @@ bool Protocol::measured_end(const Stage& st, Sink& sink) {
   if (st.xx.mode == Axis::Mode::Stress) ds = std::max(ds, std::abs(s.xx / s0 - st.xx.value));
   if (st.yy.mode == Axis::Mode::Stress) ds = std::max(ds, std::abs(s.yy / s0 - st.yy.value));
   if (st.xy.mode == Axis::Mode::Stress) ds = std::max(ds, std::abs(s12 - st.xy.value));
-  const auto en = dem::energies(sim_.p, sim_.nl, sim_.cell, sim_.contact);
+  const dem::Halo* halo = sim_.halo.get();
+  const auto en = dem::energies(sim_.p, sim_.nl, sim_.cell, sim_.contact, halo);
   const double ke = double(en.kinetic_translation + en.kinetic_rotation);
   const double ker = en.elastic > 0 ? ke / double(en.elastic) : 1;
-  const double unb = double(dem::unbalanced_force(sim_.p, sim_.nl, sim_.cell, sim_.contact));
+  const double unb = double(dem::unbalanced_force(sim_.p, sim_.nl, sim_.cell, sim_.contact, halo));
   sink.progress(fmt::format("|S/s0-T| {:.1e} ke/el {:.1e} unb {:.1e}", ds, ker, unb), -1);
   return ds < u.stress_tolerance && ker < u.ke_ratio && unb < u.unbalanced;
 }
@@ -235,35 +238,44 @@ Row Protocol::measure(const std::string& stage) const {
   r.s12 = 0.5 * (st.xy + st.yx) / s0;
   r.q = r.s11 - r.s22;
   r.e = void_ratio(double(sim_.cell.area()), run_.solid_area);
-  const auto co = dem::coordination(sim_.p, sim_.nl, sim_.model.friction && sim_.contact.mu > 0 ? 2 : 3);
+  const dem::Halo* halo = sim_.halo.get();
+  const auto co = dem::coordination(sim_.p, sim_.nl, sim_.model.friction && sim_.contact.mu > 0 ? 2 : 3, halo);
   r.z = double(co.z); r.z_nr = double(co.z_no_rattlers);
   r.contacts = co.contacts;
   r.cohesive = sim_.last.cohesive;
   r.broken = double(sim_.bonds_broken);
-  const auto en = dem::energies(sim_.p, sim_.nl, sim_.cell, sim_.contact);
+  const auto en = dem::energies(sim_.p, sim_.nl, sim_.cell, sim_.contact, halo);
   r.ke = double(en.kinetic_translation + en.kinetic_rotation) / (s0 * units_.mean_diameter * units_.mean_diameter);
   return r;
 }
 
-// Zero-mean Gaussian velocities with rms speed `rms` <d> / t*.
+// Zero-mean Gaussian velocities with rms speed `rms` <d> / t*: two deviates a particle
+// in global-id order, so that they depend on neither the particles' order nor their ranks.
 void Protocol::shake_velocities(double rms, uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> G(0, 1);
   const int n = sim_.p.n;
+  const long total = sim_.particles();
+  std::vector<double> deviates(size_t(2 * total));
+  for (double& g : deviates) g = G(rng);
   std::vector<double> vel(size_t(2 * n));
-  double mx = 0, my = 0, msum = 0;
+  double sums[4] = {0, 0, 0, 0};  // m vx, m vy, m, |v|^2
   auto rad = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim_.p.radius);
+  auto gid = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim_.p.gid);
   for (int i = 0; i < n; ++i) {
     const double m = sim_.p.material.mass(rad(i));
-    vel[size_t(2 * i)] = G(rng); vel[size_t(2 * i + 1)] = G(rng);
-    mx += m * vel[size_t(2 * i)]; my += m * vel[size_t(2 * i + 1)]; msum += m;
+    vel[size_t(2 * i)] = deviates[size_t(2 * gid(i))]; vel[size_t(2 * i + 1)] = deviates[size_t(2 * gid(i) + 1)];
+    sums[0] += m * vel[size_t(2 * i)]; sums[1] += m * vel[size_t(2 * i + 1)]; sums[2] += m;
   }
+  if (sim_.halo) sim_.halo->comm().sum(sums, 3);
+  const double mx = sums[0], my = sums[1], msum = sums[2];
   double v2 = 0;
   for (int i = 0; i < n; ++i) {
     vel[size_t(2 * i)] -= mx / msum; vel[size_t(2 * i + 1)] -= my / msum;
     v2 += vel[size_t(2 * i)] * vel[size_t(2 * i)] + vel[size_t(2 * i + 1)] * vel[size_t(2 * i + 1)];
   }
-  const double f = rms * units_.mean_diameter / units_.time() / std::sqrt(v2 / n);
+  if (sim_.halo) v2 = sim_.halo->comm().sum(v2);
+  const double f = rms * units_.mean_diameter / units_.time() / std::sqrt(v2 / double(total));
   const Mat2 hi = sim_.cell.h.inverse();
   auto v = Kokkos::create_mirror_view(sim_.p.v);
   for (int i = 0; i < n; ++i) {
@@ -273,14 +285,17 @@ void Protocol::shake_velocities(double rms, uint64_t seed) {
   Kokkos::deep_copy(sim_.p.v, v);
 }
 
+// The positions by gid over all ranks: on rank 0, which writes states and checkpoints.
 void Protocol::set_reference() {
   RunFrame& f = run_.frame;
   f.h_ref = sim_.cell.h;
-  auto s = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim_.p.s);
-  auto img = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim_.p.image);
-  auto gid = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim_.p.gid);
-  f.s0.assign(size_t(2 * sim_.p.n), 0);
-  for (int i = 0; i < sim_.p.n; ++i) {
+  const dem::Simulation whole = sim_.halo ? dem::gather(sim_) : dem::Simulation{};
+  const dem::Particles& p = sim_.halo ? whole.p : sim_.p;
+  auto s = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.s);
+  auto img = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.image);
+  auto gid = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.gid);
+  f.s0.assign(size_t(2 * p.n), 0);
+  for (int i = 0; i < p.n; ++i) {
     f.s0[size_t(2 * gid(i))] = s(i, 0) + img(i, 0);
     f.s0[size_t(2 * gid(i) + 1)] = s(i, 1) + img(i, 1);
   }
@@ -301,6 +316,9 @@ long Protocol::advance(long limit, Sink& sink) {
   try {
     sim_.run(k);
   } catch (const std::exception& e) {
+    // Over ranks, an error of one rank's particles (the others are in a collective):
+    // to the caller, which stops every rank.
+    if (sim_.halo) throw;
     cause = e.what();
   }
   if (cause.empty()) {
@@ -308,7 +326,7 @@ long Protocol::advance(long limit, Sink& sink) {
     const Mat2 st = sim_.last.stress();
     if (!std::isfinite(double(st.xx + st.xy + st.yx + st.yy)) || !std::isfinite(double(sim_.cell.h.det())))
       cause = "non-finite stress or cell";
-    else if (const double ov = double(dem::max_relative_overlap(sim_.p, sim_.nl, sim_.cell)); ov > 1)
+    else if (const double ov = double(dem::max_relative_overlap(sim_.p, sim_.nl, sim_.cell, sim_.halo.get())); ov > 1)
       cause = fmt::format("overlap of {:.3g} radii", ov);
     if (cause.empty()) return k;
   }

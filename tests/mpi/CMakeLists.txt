@@ -11,3 +11,14 @@ foreach(np 1 2 4)
   set_tests_properties(mpi_kernels_${np}_ranks PROPERTIES ENVIRONMENT "${DEM_MPI_ENV}" TIMEOUT 300 LABELS mpi)
 endforeach()
 
+# The app over ranks: the quick scene on 1, 2, 4 ranks, kill and resume on other rank
+# counts, a failing rank (tests/mpi/app_runs.sh).
+if(TARGET dem_biaxial)
+  string(REPLACE ";" " " mpirun "${DEM_MPIRUN}")
+  foreach(check quick kill_resume failure)
+    add_test(NAME mpi_app_${check}
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app_runs.sh "${mpirun}" $<TARGET_FILE:dem_biaxial>
+              ${PROJECT_SOURCE_DIR}/scenes/quick.toml ${CMAKE_CURRENT_BINARY_DIR}/app_${check} ${check})
+    set_tests_properties(mpi_app_${check} PROPERTIES ENVIRONMENT "${DEM_MPI_ENV}" TIMEOUT 600 LABELS mpi)
+  endforeach()
+endif()
