@@ -120,6 +120,9 @@ int main(int argc, char** argv) {
   } catch (const app::ckpt::CheckpointError& e) {
     err << "\nerror: " << e.what() << "\n";
     rc = 2;
+  } catch (const app::Blowup& e) {
+    err << "\nerror: " << e.what() << "\n";
+    rc = 1;
   } catch (const std::exception& e) {
     if (world.size() > 1) abort_all(world, e.what());
     std::cerr << "\nerror: " << e.what() << "\n";

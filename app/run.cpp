@@ -89,7 +89,13 @@ class Runner : public protocol::Sink {
       configure_numerics();
     }
     particles_ = sim_.p.n;
-    dem::distribute(sim_, comm_);
+    if (sc_.ranks[0] && sc_.ranks[0] * sc_.ranks[1] != comm_.size()) {
+      const int at = sc_.line_of("numerics.ranks");
+      throw SceneError(fmt::format("{}{}: [numerics] ranks: a {} x {} grid needs {} ranks, this run has {}", sc_.file,
+                                   at ? ":" + std::to_string(at) : "", sc_.ranks[0], sc_.ranks[1],
+                                   sc_.ranks[0] * sc_.ranks[1], comm_.size()));
+    }
+    dem::distribute(sim_, comm_, sc_.ranks[0], sc_.ranks[1]);
     if (comm_.size() > 1) log(fmt::format("{} ranks, a {} x {} grid of the cell", comm_.size(), grid().px, grid().py));
     if (root_) {
       ensure_writable_dir(opt_.outdir);
@@ -146,7 +152,7 @@ class Runner : public protocol::Sink {
 
   void blowup(const std::string& cause) override {
     state("blowup");
-    throw std::runtime_error(fmt::format(
+    throw Blowup(fmt::format(
         "numerical instability in stage {} at step {} (time {:.6g}): {}; the time step is probably above the "
         "stability limit ([numerics] dt_fraction = {}). Last state: {}/state/blowup",
         stage_name(), sim_.steps, double(sim_.time), cause, sc_.dt_fraction, opt_.outdir));
@@ -304,6 +310,7 @@ class Runner : public protocol::Sink {
   void checkpoint() {
     ckpt::Records r;
     whole([&](const dem::Simulation& all) { put_simulation(r, all, run_.frame); });
+    last_checkpoint_ = Clock::now();  // on every rank: the next one is due on all alike
     if (!root_) return;
     r.put_text("run.scene", sc_.text);
     r.put_text("run.scene_file", sc_.file);

@@ -2,6 +2,7 @@
 // through the protocol library, this file being the protocol's sink. Writes
 // timeseries.csv, summary.json, state/, run.log and checkpoint.bin into the output folder.
 #pragma once
+#include <stdexcept>
 #include <string>
 
 #include "checkpoint_format.hpp"
@@ -17,6 +18,11 @@ struct RunOptions {
   std::string figure_script;  // scripts/figures.py, found next to the executable's source
   std::string python = "python3";  // Debian's /usr/bin/python3 (matplotlib) where present
   const ckpt::Records* resume = nullptr;  // continue from this checkpoint
+};
+
+// The run stopped on a numerical instability (every rank alike: a state was written).
+struct Blowup : std::runtime_error {
+  using std::runtime_error::runtime_error;
 };
 
 // Where a run keeps its checkpoint.

@@ -412,7 +412,7 @@ Scene parse_scene(const std::string& text, const std::string& path) {
   c.number("kn_over_kt", sc.kn_over_kt, 0, HUGE_VAL, true);
 
   const Reader nm = section(path, root, "numerics");
-  nm.only({"integrator", "dt_fraction", "skin", "sort_every", "check_stability"});
+  nm.only({"integrator", "dt_fraction", "skin", "sort_every", "check_stability", "ranks"});
   long sort_every = sc.sort_every;
   nm.string("integrator", sc.integrator, {"gear", "verlet"});
   nm.number("dt_fraction", sc.dt_fraction, 0, 1, true);
@@ -420,6 +420,13 @@ Scene parse_scene(const std::string& text, const std::string& path) {
   nm.integer("sort_every", sort_every, 0, 1000000);
   nm.boolean("check_stability", sc.check_stability);
   sc.sort_every = int(sort_every);
+  std::vector<double> grid;
+  nm.numbers("ranks", grid, 1, 65536);
+  if (!grid.empty()) {
+    if (grid.size() != 2 || grid[0] != std::floor(grid[0]) || grid[1] != std::floor(grid[1]))
+      nm.fail(nm.node("ranks"), "ranks", "expected [px, py], two positive integers (the MPI grid of the cell)");
+    sc.ranks = {int(grid[0]), int(grid[1])};
+  }
   sc.sample.skin = sc.skin * sc.units.mean_diameter;
 
   const Reader out = section(path, root, "output");

@@ -2,6 +2,7 @@
 // run, read from TOML and validated (docs/scene.md). Values are in the scene's units
 // ([units]: sigma0, <d>, rho; times in t* = <d> sqrt(rho / sigma0)).
 #pragma once
+#include <array>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -41,6 +42,7 @@ struct Scene {
   double dt_fraction = 0.1;     // dt = fraction * pi sqrt(m_eff,min / kn)
   double skin = 0.1;            // Verlet skin in <d>
   int sort_every = 20;          // re-sort particles every k-th neighbour rebuild (0: never)
+  std::array<int, 2> ranks{0, 0};  // MPI grid px x py of the cell (0: chosen from the cell's shape)
   bool check_stability = true;  // refuse a dt beyond the single-contact stability limit
 
   std::vector<protocol::Stage> stages;

@@ -4,9 +4,21 @@
 #include <climits>
 #include <stdexcept>
 
+#if defined(DEM_MPI) && __has_include(<mpi-ext.h>)
+#include <mpi-ext.h>  // Open MPI's extensions: MPIX_Query_cuda_support
+#endif
+
 namespace dem {
 
 #ifdef DEM_MPI
+
+bool Comm::takes_device_buffers() const {
+#if defined(MPIX_CUDA_AWARE_SUPPORT) && MPIX_CUDA_AWARE_SUPPORT
+  return MPIX_Query_cuda_support() == 1;
+#else
+  return false;
+#endif
+}
 
 namespace {
 void check(int err, const char* what) {
@@ -89,23 +101,15 @@ std::vector<double> Comm::gather(const std::vector<double>& v) const {
   return all;
 }
 
-void Comm::broadcast(std::vector<double>& v) const {
-  if (size_ == 1) return;
-  long n = long(v.size());
-  check(MPI_Bcast(&n, 1, MPI_LONG, 0, comm_), "Bcast");
-  v.resize(size_t(n));
-  check(MPI_Bcast(v.data(), count_of(v.size()), MPI_DOUBLE, 0, comm_), "Bcast");
-}
-
 #else  // one rank: every exchange is with this rank
 
+bool Comm::takes_device_buffers() const { return false; }
 void Comm::sum(double*, int) const {}
 double Comm::max(double x) const { return x; }
 std::vector<double> Comm::sendrecv(const std::vector<double>& send, int, int) const { return send; }
 void Comm::sendrecv(const double* send, int ns, int, double* recv, int, int) const { std::copy(send, send + ns, recv); }
 std::vector<double> Comm::alltoallv(const std::vector<std::vector<double>>& send) const { return send.at(0); }
 std::vector<double> Comm::gather(const std::vector<double>& v) const { return v; }
-void Comm::broadcast(std::vector<double>&) const {}
 
 #endif
 

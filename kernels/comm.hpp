@@ -34,8 +34,9 @@ class Comm {
   std::vector<double> alltoallv(const std::vector<std::vector<double>>& send) const;
   // Every rank's v, concatenated in rank order on rank 0 (empty elsewhere).
   std::vector<double> gather(const std::vector<double>& v) const;
-  // Rank 0's v on every rank.
-  void broadcast(std::vector<double>& v) const;
+  // True when the MPI library takes CUDA device memory in messages (a CUDA-aware Open
+  // MPI, asked at run time); false without MPI or without such support.
+  bool takes_device_buffers() const;
 
  private:
   int rank_ = 0, size_ = 1;

@@ -19,10 +19,12 @@ struct Decomposition {
   // This rank's region along d: [lo, hi).
   real lo(int d) const { return real(d == 0 ? ix : iy) / real(parts(d)); }
   real hi(int d) const { return real((d == 0 ? ix : iy) + 1) / real(parts(d)); }
-  // The rank owning a wrapped reduced position (s in [0, 1)^2).
+  // The rank owning a wrapped reduced position (s in [0, 1)^2; clamped, so that even a
+  // position outside gives a rank).
   KOKKOS_INLINE_FUNCTION int owner(real sx, real sy) const {
-    const int cx = dem::min(int(sx * real(px)), px - 1), cy = dem::min(int(sy * real(py)), py - 1);
-    return cx + px * cy;
+    const real cx = dem::max(real(0), dem::min(sx * real(px), real(px - 1)));
+    const real cy = dem::max(real(0), dem::min(sy * real(py), real(py - 1)));
+    return int(cx) + px * int(cy);
   }
 };
 

@@ -28,8 +28,6 @@ void distribute(Simulation& sim, const Comm& comm, int px, int py) {
 
 namespace {
 
-template <class V> constexpr int components() { return V::rank == 2 ? 2 : 1; }
-
 // A pair's history and last force as gathered: (gid_lo, gid_hi, ft, cohesive, touching,
 // force on gid_hi x, y).
 constexpr int kPairWidth = 7;
@@ -52,12 +50,17 @@ Simulation gather(const Simulation& sim) {
   const std::vector<double> all_gids = comm.gather(gids);
   const int N = int(all_gids.size());
   if (comm.rank() == 0) {
+    std::vector<char> seen(size_t(N), 0);
+    for (double x : all_gids) {
+      const int at = int(x);
+      if (at < 0 || at >= N || seen[size_t(at)]++) throw std::runtime_error("gather: global ids are not 0 .. N-1 once each");
+    }
     g.p = Particles(N);
     g.p.material = sim.p.material;
   }
   sim.p.for_each_field([&](const char* name, const auto& view) {
     using V = std::decay_t<decltype(view)>;
-    constexpr int C = components<V>();
+    constexpr int C = field_components<V>();
     auto h = Kokkos::create_mirror_view_and_copy(H, view);
     std::vector<double> mine(size_t(n) * C);
     for (int i = 0; i < n; ++i)
@@ -74,7 +77,6 @@ Simulation gather(const Simulation& sim) {
         auto gh = Kokkos::create_mirror_view(gview);
         for (int k = 0; k < N; ++k) {
           const int at = int(all_gids[size_t(k)]);
-          if (at < 0 || at >= N) throw std::runtime_error("gather: global ids are not 0 .. N-1");
           for (int c = 0; c < C; ++c) {
             if constexpr (C == 2) gh(at, c) = typename G::value_type(all[size_t(k) * C + size_t(c)]);
             else gh(at) = typename G::value_type(all[size_t(k)]);
@@ -117,7 +119,6 @@ Simulation gather(const Simulation& sim) {
   auto coh = Kokkos::create_mirror_view(g.nl.cohesive);
   auto touch = Kokkos::create_mirror_view(g.nl.touching);
   auto fij = Kokkos::create_mirror_view(g.nl.fij);
-  size_t found = 0;
   for (int k = 0; k < g.nl.n_pairs; ++k) {
     const int a = ggid(pi(k)), b = ggid(pj(k));
     const auto it = at.find(pair_key(a, b));
@@ -127,11 +128,9 @@ Simulation gather(const Simulation& sim) {
     const double sign = b > a ? 1 : -1;
     ft(k) = creal(e[2]); coh(k) = int(e[3]); touch(k) = int(e[4]);
     fij(k, 0) = creal(sign * e[5]); fij(k, 1) = creal(sign * e[6]);
-    ++found;
   }
-  if (found != at.size())
-    throw std::runtime_error("gather: " + std::to_string(at.size() - found) +
-                             " pairs with a history are beyond the neighbour cutoff of the gathered list");
+  // A pair beyond the fresh list's cutoff loses its history, as at a rebuild of one
+  // process (after a blow-up, for instance).
   Kokkos::deep_copy(g.nl.ft, ft); Kokkos::deep_copy(g.nl.cohesive, coh);
   Kokkos::deep_copy(g.nl.touching, touch); Kokkos::deep_copy(g.nl.fij, fij);
   return g;

@@ -13,8 +13,6 @@ namespace {
 
 using Range = Kokkos::RangePolicy<ExecSpace>;
 
-template <class V> constexpr int components() { return V::rank == 2 ? 2 : 1; }
-
 View1<double> to_device(const std::vector<double>& v) {
   View1<double> d("halo_buffer", v.size());
   Kokkos::deep_copy(d, Kokkos::View<const double*, Kokkos::HostSpace, Kokkos::MemoryUnmanaged>(v.data(), v.size()));
@@ -31,43 +29,39 @@ View1<int> to_device(const std::vector<int>& v) {
   return d;
 }
 
+// Element c of row i of a one- or two-column particle field (device code: no
+// if constexpr on the rank inside a device lambda, which nvcc refuses).
+template <class T> KOKKOS_INLINE_FUNCTION T& at(const View1<T>& v, int i, int) { return v(i); }
+template <class T> KOKKOS_INLINE_FUNCTION T& at(const View2<T>& v, int i, int c) { return v(i, c); }
+
 // buf(k W + off + c) = view(idx(k), c): rows of one field into records of width W.
 template <class V>
 void pack_rows(const V& view, const View1<int>& idx, const View1<double>& buf, int W, int off) {
-  const int C = components<V>();
+  const int C = field_components<V>();
   Kokkos::parallel_for("dem::halo_pack", Range(0, int(idx.extent(0))), KOKKOS_LAMBDA(int k) {
-    for (int c = 0; c < C; ++c) {
-      if constexpr (V::rank == 2) buf(k * W + off + c) = double(view(idx(k), c));
-      else buf(k * W + off + c) = double(view(idx(k)));
-    }
+    for (int c = 0; c < C; ++c) buf(k * W + off + c) = double(at(view, idx(k), c));
   });
 }
 // view(at + k, c) = buf(k W + off + c) for k < m.
 template <class V>
-void unpack_rows(const V& view, int at, int m, const View1<double>& buf, int W, int off) {
+void unpack_rows(const V& view, int first, int m, const View1<double>& buf, int W, int off) {
   using T = typename V::value_type;
-  const int C = components<V>();
+  const int C = field_components<V>();
   Kokkos::parallel_for("dem::halo_unpack", Range(0, m), KOKKOS_LAMBDA(int k) {
-    for (int c = 0; c < C; ++c) {
-      if constexpr (V::rank == 2) view(at + k, c) = T(buf(k * W + off + c));
-      else view(at + k) = T(buf(k * W + off + c));
-    }
+    for (int c = 0; c < C; ++c) at(view, first + k, c) = T(buf(k * W + off + c));
   });
 }
 template <class V>
 void copy_rows(const V& out, const V& in, const View1<int>& idx) {
-  const int C = components<V>();
+  const int C = field_components<V>();
   Kokkos::parallel_for("dem::halo_keep", Range(0, int(idx.extent(0))), KOKKOS_LAMBDA(int k) {
-    for (int c = 0; c < C; ++c) {
-      if constexpr (V::rank == 2) out(k, c) = in(idx(k), c);
-      else out(k) = in(idx(k));
-    }
+    for (int c = 0; c < C; ++c) at(out, k, c) = at(in, idx(k), c);
   });
 }
 
 int record_width(const Particles& p) {
   int w = 0;
-  p.for_each_field([&](const char*, const auto& v) { w += components<std::decay_t<decltype(v)>>(); });
+  p.for_each_field([&](const char*, const auto& v) { w += field_components<std::decay_t<decltype(v)>>(); });
   return w;
 }
 
@@ -78,7 +72,7 @@ std::vector<double> pack_records(const Particles& p, const std::vector<int>& idx
   int off = 0;
   p.for_each_field([&](const char*, const auto& v) {
     pack_rows(v, id, buf, W, off);
-    off += components<std::decay_t<decltype(v)>>();
+    off += field_components<std::decay_t<decltype(v)>>();
   });
   return to_host(buf);
 }
@@ -88,11 +82,17 @@ constexpr int kGhostWidth = 7;  // s (2), v (2), omega, radius, gid
 constexpr int kUpdateWidth = 5;  // s, v, omega
 
 // Wraps the owned s into [0, 1)^2 as binning does (counting images) and returns each
-// owned particle's rank.
-std::vector<int> wrap_and_locate(Particles& p, const Decomposition& g) {
+// owned particle's rank. Non-finite positions on any rank stop every rank alike.
+std::vector<int> wrap_and_locate(Particles& p, const Decomposition& g, const Comm& comm) {
   View1<int> dest("halo_dest", p.n);
   auto s = p.s; auto image = p.image;
-  Kokkos::parallel_for("dem::halo_locate", Range(0, p.n), KOKKOS_LAMBDA(int i) {
+  int bad = 0;
+  Kokkos::parallel_reduce("dem::halo_locate", Range(0, p.n), KOKKOS_LAMBDA(int i, int& nbad) {
+    if (!dem::isfinite(s(i, 0)) || !dem::isfinite(s(i, 1))) {
+      nbad += 1;
+      dest(i) = 0;
+      return;
+    }
     for (int d = 0; d < 2; ++d) {
       const real f = dem::floor(s(i, d));
       s(i, d) -= f;
@@ -100,35 +100,40 @@ std::vector<int> wrap_and_locate(Particles& p, const Decomposition& g) {
       image(i, d) += int(f);
     }
     dest(i) = g.owner(s(i, 0), s(i, 1));
-  });
+  }, bad);
+  if (const double all = comm.sum(double(bad)); all > 0)
+    throw std::runtime_error(std::to_string(long(all)) + " particles with non-finite positions: the integration has blown up");
   auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), dest);
   return std::vector<int>(h.data(), h.data() + p.n);
 }
 
-// The history of the pairs of particles idx in list nl, as (gid_lo, gid_hi, ft, cohesive)
-// records: only pairs with some (a spring or a bond).
-std::vector<double> pair_records(const NeighborList& nl, const View1<int>& gid_d, const std::vector<int>& idx) {
-  std::vector<double> out;
-  if (nl.n_pairs == 0 || idx.empty()) return out;
-  const auto H = Kokkos::HostSpace();
-  auto off = Kokkos::create_mirror_view_and_copy(H, nl.offsets);
-  auto toff = Kokkos::create_mirror_view_and_copy(H, nl.t_offsets);
-  auto tp = Kokkos::create_mirror_view_and_copy(H, nl.t_pairs);
-  auto pi = Kokkos::create_mirror_view_and_copy(H, nl.pair_i);
-  auto pj = Kokkos::create_mirror_view_and_copy(H, nl.pair_j);
-  auto ft = Kokkos::create_mirror_view_and_copy(H, nl.ft);
-  auto coh = Kokkos::create_mirror_view_and_copy(H, nl.cohesive);
-  auto gid = Kokkos::create_mirror_view_and_copy(H, gid_d);
-  const auto add = [&](int a, int b, int k) {
-    if (ft(k) == 0 && coh(k) == 0) return;
-    out.insert(out.end(), {double(std::min(a, b)), double(std::max(a, b)), double(ft(k)), double(coh(k))});
-  };
-  for (int i : idx) {
-    for (int q = off(i); q < off(i + 1); ++q) add(gid(i), gid(pj(q)), q);
-    for (int q = toff(i); q < toff(i + 1); ++q) add(gid(i), gid(pi(tp(q))), tp(q));
+// A host copy of a list's pairs and history, with the particles' gids.
+struct HostPairs {
+  using H = Kokkos::HostSpace;
+  decltype(Kokkos::create_mirror_view_and_copy(H(), View1<int>())) off, toff, tp, pi, pj, coh, gid;
+  decltype(Kokkos::create_mirror_view_and_copy(H(), View1<creal>())) ft;
+  HostPairs(const NeighborList& nl, const View1<int>& gid_d)
+      : off(Kokkos::create_mirror_view_and_copy(H(), nl.offsets)), toff(Kokkos::create_mirror_view_and_copy(H(), nl.t_offsets)),
+        tp(Kokkos::create_mirror_view_and_copy(H(), nl.t_pairs)), pi(Kokkos::create_mirror_view_and_copy(H(), nl.pair_i)),
+        pj(Kokkos::create_mirror_view_and_copy(H(), nl.pair_j)), coh(Kokkos::create_mirror_view_and_copy(H(), nl.cohesive)),
+        gid(Kokkos::create_mirror_view_and_copy(H(), gid_d)), ft(Kokkos::create_mirror_view_and_copy(H(), nl.ft)) {}
+
+  // The history of the pairs of particles idx as (gid_lo, gid_hi, ft, cohesive) records:
+  // only pairs with some (a spring or a bond).
+  std::vector<double> records(const std::vector<int>& idx) const {
+    std::vector<double> out;
+    if (off.extent(0) == 0) return out;  // no list yet
+    const auto add = [&](int a, int b, int k) {
+      if (ft(k) == 0 && coh(k) == 0) return;
+      out.insert(out.end(), {double(std::min(a, b)), double(std::max(a, b)), double(ft(k)), double(coh(k))});
+    };
+    for (int i : idx) {
+      for (int q = off(i); q < off(i + 1); ++q) add(gid(i), gid(pj(q)), q);
+      for (int q = toff(i); q < toff(i + 1); ++q) add(gid(i), gid(pi(tp(q))), tp(q));
+    }
+    return out;
   }
-  return out;
-}
+};
 
 // The table of CarriedHistory from pair records (the first of equal keys kept: records
 // arrive in rank order, so the choice does not depend on timing).
@@ -148,25 +153,25 @@ void set_table(CarriedHistory& c, const std::vector<double>& rec) {
   Kokkos::deep_copy(c.keys, hk); Kokkos::deep_copy(c.ft, hf); Kokkos::deep_copy(c.cohesive, hc);
 }
 
-// One swap's message: device buffers straight to MPI where the library takes them
-// (DEM_MPI_DEVICE_BUFFERS: a CUDA-aware MPI), host copies otherwise.
+// One swap's message. Buffers the host can read, or device buffers where the MPI
+// library takes them (a CUDA-aware MPI), go to MPI as they are; otherwise through host
+// copies.
 void exchange(const Comm& comm, const View1<double>& send, int to, const View1<double>& recv, int from) {
   Kokkos::fence();
-#ifdef DEM_MPI_DEVICE_BUFFERS
-  comm.sendrecv(send.data(), int(send.extent(0)), to, recv.data(), int(recv.extent(0)), from);
-#else
+  const int ns = int(send.extent(0)), nr = int(recv.extent(0));
+  if (Kokkos::SpaceAccessibility<Kokkos::HostSpace, MemSpace>::accessible || comm.takes_device_buffers()) {
+    comm.sendrecv(send.data(), ns, to, recv.data(), nr, from);
+    return;
+  }
   auto hs = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), send);
   auto hr = Kokkos::create_mirror_view(recv);
-  comm.sendrecv(hs.data(), int(hs.extent(0)), to, hr.data(), int(hr.extent(0)), from);
+  comm.sendrecv(hs.data(), ns, to, hr.data(), nr, from);
   Kokkos::deep_copy(recv, hr);
-#endif
 }
 
 }  // namespace
 
-real Halo::cutoff(const Particles& p, const NeighborList& nl) const {
-  return 2 * real(comm_.max(double(max_radius(p)))) + nl.skin;
-}
+real Halo::largest_radius(const Particles& p) const { return real(comm_.max(double(max_radius(p)))); }
 
 void Halo::take(Particles& p, const std::vector<int>& keep, const std::vector<double>& arrived) const {
   const int W = record_width(p), m = int(arrived.size()) / W, n_keep = int(keep.size());
@@ -178,7 +183,7 @@ void Halo::take(Particles& p, const std::vector<int>& keep, const std::vector<do
     V out(view.label(), size_t(n_keep + m));
     copy_rows(out, view, id);
     unpack_rows(out, n_keep, m, rec, W, off);
-    off += components<V>();
+    off += field_components<V>();
     view = out;
   });
   p.n = n_keep + m;
@@ -189,18 +194,21 @@ void Halo::rebuild(Particles& p, NeighborList& nl, const Cell& cell, bool sort) 
   CarriedHistory carry;
   carry.old = nl;
   carry.old_gid = p.gid;
-  const real rc = cutoff(p, nl);
+  const real r_max = largest_radius(p);
   const int P = comm_.size(), me = comm_.rank();
-  const std::vector<int> dest = wrap_and_locate(p, grid_);
+  const std::vector<int> dest = wrap_and_locate(p, grid_, comm_);
   std::vector<int> keep;
   std::vector<std::vector<int>> leave(static_cast<size_t>(P));
   for (int i = 0; i < p.n; ++i) (dest[size_t(i)] == me ? keep : leave[size_t(dest[size_t(i)])]).push_back(i);
   const int W = record_width(p);
   std::vector<std::vector<double>> out(static_cast<size_t>(P)), hist(static_cast<size_t>(P));
-  for (int r = 0; r < P; ++r) {
-    if (leave[size_t(r)].empty()) continue;
-    out[size_t(r)] = pack_records(p, leave[size_t(r)], W);
-    hist[size_t(r)] = pair_records(nl, p.gid, leave[size_t(r)]);
+  if (keep.size() < size_t(p.n)) {
+    const HostPairs pairs(nl, p.gid);
+    for (int r = 0; r < P; ++r) {
+      if (leave[size_t(r)].empty()) continue;
+      out[size_t(r)] = pack_records(p, leave[size_t(r)], W);
+      hist[size_t(r)] = pairs.records(leave[size_t(r)]);
+    }
   }
   const std::vector<double> arrived = comm_.alltoallv(out);
   set_table(carry, comm_.alltoallv(hist));
@@ -209,7 +217,7 @@ void Halo::rebuild(Particles& p, NeighborList& nl, const Cell& cell, bool sort) 
   prev.resize(size_t(p.n), -1);
   if (sort) {
     Bins b;
-    bin_particles(p, cell, rc, b);
+    bin_particles(p, cell, 2 * r_max + nl.skin, b);
     p.permute(b.members);
     auto perm = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), b.members);
     std::vector<int> sorted(prev.size());
@@ -217,28 +225,32 @@ void Halo::rebuild(Particles& p, NeighborList& nl, const Cell& cell, bool sort) 
     prev = sorted;
   }
   carry.prev = to_device(prev);
-  finish(p, nl, cell, rc, carry);
+  finish(p, nl, cell, r_max, carry);
 }
 
 void Halo::adopt(Particles& all, NeighborList& nl, const Cell& cell) {
   CarriedHistory carry;
-  const real rc = cutoff(all, nl);
-  const std::vector<int> dest = wrap_and_locate(all, grid_);
+  const real r_max = largest_radius(all);
+  particles_ = all.n;
+  const std::vector<int> dest = wrap_and_locate(all, grid_, comm_);
   std::vector<int> keep;
   for (int i = 0; i < all.n; ++i)
     if (dest[size_t(i)] == comm_.rank()) keep.push_back(i);
-  set_table(carry, pair_records(nl, all.gid, keep));
+  set_table(carry, HostPairs(nl, all.gid).records(keep));
   take(all, keep, {});
   carry.prev = to_device(std::vector<int>(size_t(all.n), -1));
   const int builds = nl.builds;
-  finish(all, nl, cell, rc, carry);
+  finish(all, nl, cell, r_max, carry);
   nl.builds = builds;  // the copy's count: re-sorting keeps its cadence
 }
 
-void Halo::finish(Particles& p, NeighborList& nl, const Cell& cell, real rc, const CarriedHistory& carry) {
-  exchange_ghosts(p, cell, rc);
+void Halo::finish(Particles& p, NeighborList& nl, const Cell& cell, real r_max, const CarriedHistory& carry) {
+  // Particles are neither lost nor doubled (a check of one number a rebuild).
+  if (const long n = long(comm_.sum(double(p.n))); n != particles_)
+    throw std::logic_error("the ranks hold " + std::to_string(n) + " particles, the run has " + std::to_string(particles_));
+  exchange_ghosts(p, cell, 2 * r_max + nl.skin);
   build_neighbors(nl, p, cell, false, &carry);
-  nl.r_max = (rc - nl.skin) / 2;
+  nl.r_max = r_max;  // the largest over all ranks: the same rebuild decisions everywhere
 }
 
 void Halo::exchange_ghosts(Particles& p, const Cell& cell, real rc) {
@@ -289,6 +301,8 @@ void Halo::exchange_ghosts(Particles& p, const Cell& cell, real rc) {
       unpack_rows(p.radius, sw.first, sw.count, rec, kGhostWidth, 5);
       unpack_rows(p.gid, sw.first, sw.count, rec, kGhostWidth, 6);
       p.n_ghost += sw.count;
+      sw.out = View1<double>("halo_out", size_t(ns) * kUpdateWidth);
+      sw.in = View1<double>("halo_in", size_t(sw.count) * kUpdateWidth);
       swaps_.push_back(sw);
     }
   }
@@ -297,23 +311,23 @@ void Halo::exchange_ghosts(Particles& p, const Cell& cell, real rc) {
 
 void Halo::update_ghosts(Particles& p) const {
   for (const Swap& sw : swaps_) {
-    View1<double> send("halo_send", sw.send.extent(0) * kUpdateWidth), recv("halo_recv", size_t(sw.count) * kUpdateWidth);
-    pack_rows(p.s, sw.send, send, kUpdateWidth, 0);
-    pack_rows(p.v, sw.send, send, kUpdateWidth, 2);
-    pack_rows(p.omega, sw.send, send, kUpdateWidth, 4);
-    exchange(comm_, send, sw.to, recv, sw.from);
-    unpack_rows(p.s, sw.first, sw.count, recv, kUpdateWidth, 0);
-    unpack_rows(p.v, sw.first, sw.count, recv, kUpdateWidth, 2);
-    unpack_rows(p.omega, sw.first, sw.count, recv, kUpdateWidth, 4);
+    pack_rows(p.s, sw.send, sw.out, kUpdateWidth, 0);
+    pack_rows(p.v, sw.send, sw.out, kUpdateWidth, 2);
+    pack_rows(p.omega, sw.send, sw.out, kUpdateWidth, 4);
+    exchange(comm_, sw.out, sw.to, sw.in, sw.from);
+    unpack_rows(p.s, sw.first, sw.count, sw.in, kUpdateWidth, 0);
+    unpack_rows(p.v, sw.first, sw.count, sw.in, kUpdateWidth, 2);
+    unpack_rows(p.omega, sw.first, sw.count, sw.in, kUpdateWidth, 4);
   }
 }
 
 void Halo::update_ghosts(const View1<int>& field) const {
+  const auto head = [](const View1<double>& v, size_t n) { return Kokkos::subview(v, std::make_pair(size_t(0), n)); };
   for (const Swap& sw : swaps_) {
-    View1<double> send("halo_send", sw.send.extent(0)), recv("halo_recv", size_t(sw.count));
-    pack_rows(field, sw.send, send, 1, 0);
-    exchange(comm_, send, sw.to, recv, sw.from);
-    unpack_rows(field, sw.first, sw.count, recv, 1, 0);
+    const View1<double> out = head(sw.out, sw.send.extent(0)), in = head(sw.in, size_t(sw.count));
+    pack_rows(field, sw.send, out, 1, 0);
+    exchange(comm_, out, sw.to, in, sw.from);
+    unpack_rows(field, sw.first, sw.count, in, 1, 0);
   }
 }
 

@@ -42,18 +42,20 @@ class Halo {
     int to = 0, from = 0;  // ranks sent to and received from
     View1<int> send;       // local indices sent
     int first = 0, count = 0;  // ghosts received at [first, first + count)
+    View1<double> out, in;     // the per-step messages (kept: no allocation a step)
   };
-  real cutoff(const Particles& p, const NeighborList& nl) const;
+  real largest_radius(const Particles& p) const;  // over all ranks
   // Keeps owned particles `keep` (ascending) and appends the records that arrived.
   void take(Particles& p, const std::vector<int>& keep, const std::vector<double>& arrived) const;
   void exchange_ghosts(Particles& p, const Cell& cell, real cutoff);
   // Ghosts and the list, once the owned particles [0, p.n) are this rank's.
-  void finish(Particles& p, NeighborList& nl, const Cell& cell, real rc, const CarriedHistory& carry);
+  void finish(Particles& p, NeighborList& nl, const Cell& cell, real r_max, const CarriedHistory& carry);
 
   Comm comm_;
   Decomposition grid_;
   std::vector<Swap> swaps_;
   int ghosts_ = 0;
+  long particles_ = 0;  // over all ranks, from adopt
 };
 
 }  // namespace dem

@@ -1,6 +1,7 @@
 #include "neighbor.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
 #include "scan.hpp"
 
@@ -75,6 +76,7 @@ void carry_history(const CarriedHistory& c, const Particles& p, const View1<int>
 
 void build_neighbors(NeighborList& nl, Particles& p, const Cell& cell, bool sort, const CarriedHistory* carried) {
   const int n = p.n, n_local = p.n_local();
+  if (sort && !carried && p.n_ghost) throw std::logic_error("build_neighbors: re-sorting would mix ghosts into the owned particles");
   nl.r_max = max_radius(p);
   bin_particles(p, cell, 2 * nl.r_max + nl.skin, nl.bins);
 

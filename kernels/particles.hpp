@@ -51,6 +51,9 @@ struct Particles {
   }
 };
 
+// Values per particle of a registered field: 2 for View2, 1 for View1.
+template <class V> constexpr int field_components() { return V::rank == 2 ? 2 : 1; }
+
 // v(i) = i.
 void fill_identity(const View1<int>& v);
 

@@ -294,6 +294,35 @@ inline Simulation bonded_packing(Integrator scheme = Integrator::Gear) {
   return sim;
 }
 
+// The trajectory scenario (dem-trajectory, the MPI trajectory test): nx x nx disks on a
+// grid of spacing 1 in an nx x nx cell, radii 0.502 (1 + 0.01 u), random velocities
+// (components up to 0.02), friction mu 0.5, cohesion F0 1, damping zeta 0.1, kn = kt =
+// 1000; yy stress-controlled at 1 with m_h the particles' mass, xx compressed at
+// hdot_xx = -1e-3 h_xx; re-sorted every 2nd rebuild, skin 0.02. Not initialised.
+inline Simulation biaxial_packing(int nx) {
+  const double L = nx;
+  std::vector<Disk> d = grid_disks(nx, nx, {real(L), 0, 0, real(L)}, 1.0, 0.0, 0.02, 4242);
+  Rng rng(777);
+  for (Disk& x : d) x.r = 0.502 * (1 + 0.01 * rng.uniform(-1, 1));
+  Simulation sim = make_sim({real(L), 0, 0, real(L)}, d);
+  sim.contact.kn = 1000;
+  sim.contact.kt = 1000;
+  sim.contact.mu = 0.5;
+  sim.contact.f0 = 1;
+  sim.contact.zeta = 0.1;
+  sim.model = dem::ModelFlags::all();
+  sim.scheme = Integrator::Gear;
+  sim.sort_every = 2;
+  sim.nl.skin = 0.02;  // small: the list is rebuilt (and re-sorted) during the run
+  double total_mass = 0;
+  for (const Disk& x : d) total_mass += disk_mass(x.r);
+  sim.cell.mode[3] = Control::Stress;
+  sim.cell.sigma_ext.yy = 1;
+  sim.cell.mass = real(total_mass);
+  sim.cell.rate.xx = real(-1e-3 * L);
+  return sim;
+}
+
 // Host copy of a View1 or View2 as a flat vector (for exact comparisons).
 template <class V>
 std::vector<real> host(const V& v) {

@@ -25,27 +25,7 @@ using namespace dem::test;
 namespace {
 
 int run(const char* path, long steps) {
-  const int nx = 20;
-  const double a = 1.0, L = nx * a;
-  std::vector<Disk> d = grid_disks(nx, nx, {real(L), 0, 0, real(L)}, 1.0, 0.0, 0.02, 4242);
-  Rng rng(777);
-  for (Disk& x : d) x.r = 0.502 * (1 + 0.01 * rng.uniform(-1, 1));
-  Simulation sim = make_sim({real(L), 0, 0, real(L)}, d);
-  sim.contact.kn = 1000;
-  sim.contact.kt = 1000;
-  sim.contact.mu = 0.5;
-  sim.contact.f0 = 1;
-  sim.contact.zeta = 0.1;
-  sim.model = dem::ModelFlags::all();
-  sim.scheme = Integrator::Gear;
-  sim.sort_every = 2;
-  sim.nl.skin = 0.02;  // small: the list is rebuilt (and re-sorted) during the run
-  double total_mass = 0;
-  for (const Disk& x : d) total_mass += disk_mass(x.r);
-  sim.cell.mode[3] = Control::Stress;
-  sim.cell.sigma_ext.yy = 1;
-  sim.cell.mass = real(total_mass);
-  sim.cell.rate.xx = real(-1e-3 * L);
+  Simulation sim = biaxial_packing(20);
   sim.initialize();
   const int bonded = sim.make_contacts_cohesive();
   sim.initialize();  // accelerations and cell acceleration with the bonds

@@ -113,6 +113,11 @@ TEST(Scene, BadArrayEntry) {
   expect_error("[[stage]]\nname = \"load\"\nxx = { rate = 1e-3 }\nuntil = { eps11 = 0.02 }\n"
                "output = { snapshots = [0.01, \"x\"] }\n", 5, "[stage load] output.snapshots", "expected numbers");
 }
+TEST(Scene, RanksNotAPair) {
+  expect_error("[numerics]\nranks = [2, 2, 1]\n" + kStage, 2, "[numerics] ranks", "expected [px, py]");
+}
+TEST(Scene, RanksNotIntegers) { expect_error("[numerics]\nranks = [1.5, 2]\n" + kStage, 2, "[numerics] ranks", "two positive integers"); }
+TEST(Scene, RanksBelowOne) { expect_error("[numerics]\nranks = [0, 2]\n" + kStage, 2, "[numerics] ranks", "entries must be in"); }
 TEST(Scene, SyntaxError) { expect_error("[sample]\nn = = 3\n", 2, "syntax error", ""); }
 TEST(Scene, NoStageRefused) {
   std::string file;
@@ -224,6 +229,16 @@ TEST(App, TooSmallCellRefused) {
   const auto f = d.write("small.toml", "[sample]\nn = 4\n" + kStage);
   const auto out = d.path / "out";
   EXPECT_NE(run_app(f + " -o " + out.string()), 0);
+  EXPECT_FALSE(fs::exists(out));
+}
+
+// A grid for other than the run's rank count (one process: 1 rank) is refused before
+// anything is written.
+TEST(App, RanksGridOfAnotherRankCountRefused) {
+  TempDir d;
+  const auto f = d.write("grid.toml", "[sample]\nn = 400\n[numerics]\nranks = [2, 1]\n" + kStage);
+  const auto out = d.path / "out";
+  EXPECT_EQ(run_app(f + " -o " + out.string()), 2);
   EXPECT_FALSE(fs::exists(out));
 }
 

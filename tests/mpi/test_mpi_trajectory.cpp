@@ -24,33 +24,13 @@ using namespace dem::test;
 
 namespace {
 
-Simulation packing() {
-  const int nx = 50;
-  const double L = nx;
-  std::vector<Disk> d = grid_disks(nx, nx, {real(L), 0, 0, real(L)}, 1.0, 0.0, 0.02, 4242);
-  Rng rng(777);
-  for (Disk& x : d) x.r = 0.502 * (1 + 0.01 * rng.uniform(-1, 1));
-  Simulation sim = make_sim({real(L), 0, 0, real(L)}, d);
-  sim.contact.kn = 1000; sim.contact.kt = 1000; sim.contact.mu = 0.5; sim.contact.f0 = 1; sim.contact.zeta = 0.1;
-  sim.model = ModelFlags::all();
-  sim.sort_every = 2;
-  sim.nl.skin = 0.02;
-  double mass = 0;
-  for (const Disk& x : d) mass += disk_mass(x.r);
-  sim.cell.mode[3] = Control::Stress;
-  sim.cell.sigma_ext.yy = 1;
-  sim.cell.mass = real(mass);
-  sim.cell.rate.xx = real(-1e-3 * L);
-  return sim;
-}
-
 struct Outcome {
   Simulation sim;
   int bonded = 0;
 };
 
 Outcome run(const Comm* comm, long steps) {
-  Outcome o{packing()};
+  Outcome o{biaxial_packing(50)};
   Simulation& sim = o.sim;
   if (comm) distribute(sim, *comm);
   sim.initialize();
