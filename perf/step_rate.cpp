@@ -5,6 +5,8 @@
 // all, BM_BiaxialStep's window) with their range, steps per neighbour build, and the
 // peak of the memory allocated in each Kokkos memory space while the system lived.
 // --profile: the kernel timer's table of the timed windows (dem::profile).
+// DEM_MPI builds, under mpirun: the state spread over the ranks (dem::distribute), the
+// rate over all of them, and each rank's ghosts against the surface-to-volume model.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -13,6 +15,13 @@
 #include <string>
 #include <vector>
 
+#ifdef DEM_MPI
+#include <mpi.h>
+#endif
+
+#include "decomposition.hpp"
+#include "distribute.hpp"
+#include "halo.hpp"
 #include "kernel_timer.hpp"
 #include "tiled_state.hpp"
 
@@ -48,12 +57,24 @@ std::string peaks() {
   return s;
 }
 
-void rate(const std::string& checkpoint, int k, long steps, bool profile) {
+// Ghosts a rank receives by the surface-to-volume model: the particles (at the mean
+// density) in its halo, strips of the reduced widths w along the region's sides and its
+// corners.
+double model_ghosts(const dem::Decomposition& g, dem::Vec2 w, double n_per_rank) {
+  const double x = g.px > 1 ? 2 * w.x * g.px : 0, y = g.py > 1 ? 2 * w.y * g.py : 0;
+  const double corners = g.px > 1 && g.py > 1 ? 4 * w.x * w.y * g.px * g.py : 0;
+  return n_per_rank * (x + y + corners);
+}
+
+void rate(const std::string& checkpoint, int k, long steps, bool profile, const dem::Comm& comm) {
   g_mem.peak = g_mem.now;  // this size's peak, over what is still allocated
   dem::Simulation sim;
   perf::make_tiled(checkpoint, k, sim);
+  const long n = sim.p.n;
+  dem::distribute(sim, comm);
   sim.run(50);  // settle the list and the history, as BM_BiaxialStep
   Kokkos::fence();
+  comm.max(0);  // every rank here before the clock starts
   const int windows = 5, builds0 = sim.nl.builds;
   const long per = std::max(1L, steps / windows);
   std::vector<double> r;
@@ -63,7 +84,8 @@ void rate(const std::string& checkpoint, int k, long steps, bool profile) {
     const auto t0 = std::chrono::steady_clock::now();
     sim.run(per);
     Kokkos::fence();
-    r.push_back(double(sim.p.n) * double(per) / std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    comm.max(0);
+    r.push_back(double(n) * double(per) / std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_all).count();
   if (profile) dem::profile::stop();
@@ -71,8 +93,20 @@ void rate(const std::string& checkpoint, int k, long steps, bool profile) {
   const int builds = sim.nl.builds - builds0;
   const std::string per_build = builds > 0 ? std::to_string(long(per * windows / builds)) + " steps per neighbour build"
                                            : "no neighbour build";
-  std::printf("k %d: %d disks, %ld steps, %.4g particle-steps/s (windows %.4g-%.4g), %s; peak memory: %s\n", k,
-              sim.p.n, per * windows, r[windows / 2], r.front(), r.back(), per_build.c_str(), peaks().c_str());
+  std::string ranks;
+  if (sim.halo) {
+    const dem::Decomposition& g = sim.halo->grid();
+    const double ghosts = sim.halo->ghosts(), mean = comm.sum(ghosts) / comm.size(), most = comm.max(ghosts);
+    const double model = model_ghosts(g, dem::reduced_widths(sim.cell, 2 * sim.nl.r_max + sim.nl.skin),
+                                      double(n) / comm.size());
+    char b[320];
+    std::snprintf(b, sizeof b, "; %d ranks (%d x %d): ghosts per rank %.0f (largest %.0f, surface-to-volume model %.0f), "
+                  "%.1f kB received per rank and step", comm.size(), g.px, g.py, mean, most, model, mean * 5 * 8 / 1e3);
+    ranks = b;
+  }
+  if (comm.rank() != 0) return;
+  std::printf("k %d: %ld disks, %ld steps, %.4g particle-steps/s (windows %.4g-%.4g), %s; peak memory: %s%s\n", k, n,
+              per * windows, r[windows / 2], r.front(), r.back(), per_build.c_str(), peaks().c_str(), ranks.c_str());
   if (profile) std::printf("%s", dem::profile::table(dem::profile::kernel_times(), wall).c_str());
   std::fflush(stdout);
 }
@@ -80,6 +114,12 @@ void rate(const std::string& checkpoint, int k, long steps, bool profile) {
 }  // namespace
 
 int main(int argc, char** argv) {
+#ifdef DEM_MPI
+  MPI_Init(&argc, &argv);
+  const dem::Comm comm(MPI_COMM_WORLD);
+#else
+  const dem::Comm comm;
+#endif
   Kokkos::initialize(argc, argv);
   int rc = 0;
   const bool profile = argc > 1 && std::string(argv[1]) == "--profile";
@@ -93,12 +133,15 @@ int main(int argc, char** argv) {
     const char* s = std::getenv("DEM_STEP_RATE_STEPS");
     const long steps = s ? std::atol(s) : 1000;
     try {
-      for (int a = 2; a < argc; ++a) rate(argv[1], std::atoi(argv[a]), steps, profile);
+      for (int a = 2; a < argc; ++a) rate(argv[1], std::atoi(argv[a]), steps, profile, comm);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "dem-step-rate: %s\n", e.what());
       rc = 1;
     }
   }
   Kokkos::finalize();
+#ifdef DEM_MPI
+  MPI_Finalize();
+#endif
   return rc;
 }
