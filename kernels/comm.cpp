@@ -35,15 +35,24 @@ Comm::Comm(MPI_Comm c) : comm_(c) {
   MPI_Comm_size(c, &size_);
 }
 
+// A binomial tree towards rank 0 in a fixed order (rank r adds the partial sums of
+// r + 1, r + 2, r + 4, ... while they are below the next power of two), then rank 0's
+// result to every rank: 2 log2 P messages deep, O(n) data a rank, and the same bits on
+// every rank whatever the timing (MPI_Allreduce promises no order).
 void Comm::sum(double* v, int n) const {
   if (size_ == 1) return;
-  std::vector<double> all(size_t(n) * size_t(size_));
-  check(MPI_Allgather(v, n, MPI_DOUBLE, all.data(), n, MPI_DOUBLE, comm_), "Allgather");
-  for (int k = 0; k < n; ++k) {
-    double s = 0;
-    for (int r = 0; r < size_; ++r) s += all[size_t(r) * size_t(n) + size_t(k)];
-    v[k] = s;
+  std::vector<double> part(static_cast<size_t>(n));
+  for (int step = 1; step < size_; step *= 2) {
+    if (rank_ % (2 * step) == step) {
+      check(MPI_Send(v, n, MPI_DOUBLE, rank_ - step, 4, comm_), "Send");
+      break;
+    }
+    if (rank_ + step < size_) {
+      check(MPI_Recv(part.data(), n, MPI_DOUBLE, rank_ + step, 4, comm_, MPI_STATUS_IGNORE), "Recv");
+      for (int k = 0; k < n; ++k) v[k] += part[size_t(k)];
+    }
   }
+  check(MPI_Bcast(v, n, MPI_DOUBLE, 0, comm_), "Bcast");
 }
 
 double Comm::max(double x) const {

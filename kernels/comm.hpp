@@ -1,7 +1,7 @@
 // The ranks of a run and the few collectives the decomposition needs. A default Comm is
 // one rank (every operation is a copy); with DEM_MPI it wraps an MPI communicator.
-// Sums add the ranks' values in rank order, so that every rank gets the same bits and a
-// P-rank run does not depend on message timing.
+// Sums add the ranks' values in a fixed order (a binomial tree over the ranks), so that
+// every rank gets the same bits and a P-rank run does not depend on message timing.
 #pragma once
 #include <vector>
 
@@ -21,7 +21,7 @@ class Comm {
   int rank() const { return rank_; }
   int size() const { return size_; }
 
-  // v[k] summed over the ranks, in place, added in rank order.
+  // v[k] summed over the ranks, in place, added in a fixed order.
   void sum(double* v, int n) const;
   double sum(double x) const { sum(&x, 1); return x; }
   double max(double x) const;

@@ -1,6 +1,6 @@
 // Whole-system reductions used by the drivers and the tests: energies, unbalanced
 // force, coordination with and without rattlers, overlap extremes. With a halo (MPI),
-// over all ranks: each rank's part (the pairs it counts) combined in rank order.
+// over all ranks: each rank's part (the pairs it counts) combined in a fixed order.
 #pragma once
 #include "contact_law.hpp"
 #include "neighbor.hpp"

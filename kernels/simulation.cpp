@@ -9,7 +9,7 @@ namespace dem {
 using Range = Kokkos::RangePolicy<ExecSpace>;
 
 namespace {
-// The force result over all ranks: every rank's sums, added in rank order.
+// The force result over all ranks: every rank's sums, added in a fixed order.
 void add_ranks(const Halo& halo, ForceResult& r) {
   double v[12] = {r.stress_contact.xx, r.stress_contact.xy, r.stress_contact.yx, r.stress_contact.yy,
                   r.stress_kinetic.xx, r.stress_kinetic.xy, r.stress_kinetic.yx, r.stress_kinetic.yy,
