@@ -32,6 +32,7 @@ import os
 import shutil
 import subprocess
 import sys
+import tomllib
 
 import matplotlib
 matplotlib.use("Agg")
@@ -68,24 +69,11 @@ def read_timeseries(path):
 
 
 def read_meta(path):
-    """The flat keys of a state's meta.toml (numbers, strings, 4-number arrays)."""
-    meta = {}
-    with open(path) as f:
-        for line in f:
-            if "=" not in line or line.lstrip().startswith("#"):
-                continue
-            k, v = line.split("=", 1)
-            k, v = k.strip(), v.strip()
-            if v.startswith("["):
-                meta[k] = np.array([float(x) for x in v.strip("[] ").split(",")]).reshape(2, 2)
-            elif v[:1] in "'\"":
-                meta[k] = v.strip("'\"")
-            else:
-                try:
-                    meta[k] = float(v)
-                except ValueError:
-                    meta[k] = v
-    return meta
+    """A state's meta.toml; its 4-number arrays (h, h_ref, stress, ...) as 2x2 matrices."""
+    with open(path, "rb") as f:
+        meta = tomllib.load(f)
+    return {k: np.array(v, dtype=float).reshape(2, 2) if isinstance(v, list) and len(v) == 4 else v
+            for k, v in meta.items()}
 
 
 class State:
@@ -169,20 +157,22 @@ PAPER_PANELS = [("a", "peak"), ("b", "eps02.00"), ("c", "eps03.00"), ("d", "eps0
 
 
 def marked(states):
-    """The loading stage's snapshots, one per strain, lettered as the paper's Fig. 6 points
-    when the run has them (PAPER_PANELS), else a, b, ... in order of strain."""
+    """The loading stage's snapshots, one per step (`final` written at the step of the last
+    snapshot is the same point), lettered as the paper's Fig. 6 points when the run has
+    them (PAPER_PANELS), else a, b, ... in the order they were written (of strain, for a
+    monotonic loading). `states` is in step order (states_of). Not one per eps11: eps11
+    stays 0 in a shear stage, whose snapshots differ in gamma."""
     by_label = {st.label: st for st in states}
     if all(lab in by_label for _, lab in PAPER_PANELS):
         return [(letter, by_label[lab]) for letter, lab in PAPER_PANELS]
     loading = states[-1].meta.get("stage") if states else None
-    out = []
+    out, seen = [], set()
     for st in states:
-        if st.label == "iso" or st.meta.get("stage") != loading:
+        step = st.meta.get("step", st.label)  # a state without a step is its own point
+        if st.label == "iso" or st.meta.get("stage") != loading or step in seen:
             continue
-        if any(abs(st.eps11 - o.eps11) < 1e-4 for o in out):
-            continue
+        seen.add(step)
         out.append(st)
-    out.sort(key=lambda s: s.eps11)
     return [(chr(ord("a") + k), s) for k, s in enumerate(out)]
 
 

@@ -19,10 +19,10 @@ import os
 import shutil
 import sys
 
-import numpy as np
-
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "study"))
 import paper_table  # noqa: E402
+import stats  # noqa: E402  (study/stats.py, shared with paper_table and study/aggregate.py)
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 DOCS = os.path.join(ROOT, "docs", "paper-ensemble")
@@ -46,11 +46,10 @@ def num(r, k):
 
 
 def mean_sd(x):
-    x = [v for v in x if v is not None]
-    if not x:
+    s = stats.mean_interval(x)
+    if s is None:
         return "-"
-    m = float(np.mean(x))
-    return f"{m:.3g} +- {float(np.std(x, ddof=1)):.2g}" if len(x) > 1 else f"{m:.3g}"
+    return f"{s.mean:.3g} +- {s.sd:.2g}" if s.n > 1 else f"{s.mean:.3g}"
 
 
 def copy_study(src, dst):

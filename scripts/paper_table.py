@@ -9,9 +9,11 @@ Usage: paper_table.py STUDY_DIR/study.csv
 """
 import csv
 import math
+import os
 import sys
 
-from scipy import stats
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "study"))
+import stats  # noqa: E402  (study/stats.py, shared with study/aggregate.py)
 
 # label, the state it is measured on, study.csv column, paper value (None: not given),
 # scale for printing (100: in %)
@@ -48,19 +50,14 @@ def table(path):
     out = ["| quantity | state | paper | ensemble mean | 95 % interval of the mean | 95 % interval of one run "
            "| min - max | paper inside one run's interval |", "| --- | --- | --- | --- | --- | --- | --- | --- |"]
     for label, state, col, paper, scale in ROWS:
-        x = [float(r[col]) for r in runs if r.get(col) not in (None, "", "nan")]
-        x = [v for v in x if math.isfinite(v)]
-        n = len(x)
-        if n < 2:
+        s = stats.mean_interval(float(r[col]) for r in runs if r.get(col) not in (None, "", "nan"))
+        if s is None or s.n < 2:
             out.append(f"| {label} | {state} | {fmt(paper)} | (fewer than 2 runs) | | | | |")
             continue
-        m = sum(x) / n
-        s = math.sqrt(sum((v - m) ** 2 for v in x) / (n - 1))
-        t = stats.t.ppf(0.975, n - 1)
-        ci, pi = t * s / math.sqrt(n), t * s * math.sqrt(1 + 1 / n)
+        m, ci, pi = s.mean, s.half, s.one
         met = "-" if paper is None else ("yes" if abs(paper / scale - m) <= pi else "no")
         out.append(f"| {label} | {state} | {fmt(paper)} | {fmt(m, scale)} | [{fmt(m - ci, scale)}, {fmt(m + ci, scale)}] "
-                   f"| [{fmt(m - pi, scale)}, {fmt(m + pi, scale)}] | {fmt(min(x), scale)} - {fmt(max(x), scale)} | {met} |")
+                   f"| [{fmt(m - pi, scale)}, {fmt(m + pi, scale)}] | {fmt(s.min, scale)} - {fmt(s.max, scale)} | {met} |")
     out.append("")
     out.append(f"N = {len(runs)} runs ({', '.join(r['run'] for r in runs)}).")
     return "\n".join(out)

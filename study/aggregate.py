@@ -16,7 +16,8 @@ import os
 from collections import Counter, OrderedDict
 
 import numpy as np
-from scipy import stats
+
+import stats  # study/stats.py
 
 SKIP = ("scene.", "analysis.")  # the echoed scene and the analysis settings: not results
 
@@ -76,15 +77,10 @@ def run_record(folder, name, values):
 
 
 def statistics(x):
-    x = np.asarray([v for v in x if v is not None and math.isfinite(v)], dtype=float)
-    n = len(x)
-    if n == 0:
+    s = stats.mean_interval(x)
+    if s is None:
         return None
-    mean = float(np.mean(x))
-    sd = float(np.std(x, ddof=1)) if n > 1 else float("nan")
-    half = float(stats.t.ppf(0.975, n - 1) * sd / math.sqrt(n)) if n > 1 else float("nan")
-    return dict(n=n, mean=mean, std=sd, ci95_lo=mean - half, ci95_hi=mean + half,
-                min=float(np.min(x)), max=float(np.max(x)))
+    return dict(n=s.n, mean=s.mean, std=s.sd, ci95_lo=s.mean - s.half, ci95_hi=s.mean + s.half, min=s.min, max=s.max)
 
 
 def group_key(rec, group_by):

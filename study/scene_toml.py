@@ -4,9 +4,10 @@ A dotted key names a scene value: `sample.seed`, `contact.kappa`, or a stage's k
 stage's name, `stage.biaxial.zeta`, `stage.biaxial.until.eps11`, `stage.compress.xx.stress`
 (docs/scene.md lists them). The app validates what is written (`dem-biaxial --check`).
 """
-import json
 import os
 import tomllib
+
+import tomli_w  # Debian: python3-tomli-w
 
 
 def load(path):
@@ -57,32 +58,15 @@ def absolute_paths(scene, src_dir):
 
 
 def value(v):
-    if isinstance(v, dict):  # an inline table (a stage's xx, until, output)
+    """One value as inline TOML, on one line: a run's header comment names the swept values."""
+    if isinstance(v, dict):  # tomli_w would write a table, over several lines
         return "{ " + ", ".join(f"{k} = {value(x)}" for k, x in v.items()) + " }" if v else "{}"
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, str):
-        return json.dumps(v)
-    if isinstance(v, int):
-        return str(v)
-    if isinstance(v, float):
-        return repr(v)
-    if isinstance(v, list):
+    if isinstance(v, list):  # and an array one item a line
         return "[" + ", ".join(value(x) for x in v) + "]"
-    raise TypeError(f"no TOML form for {v!r}")
+    return tomli_w.dumps({"v": v})[len("v = "):-1]
 
 
 def dump(scene, header):
-    """The scene as TOML text: sections, then the stages in order."""
-    out = [f"# {header}"]
-    for sec, tab in scene.items():
-        if sec == "stage":
-            continue
-        out.append(f"\n[{sec}]")
-        for k, v in tab.items():
-            out.append(f"{k} = {value(v)}")
-    for st in scene.get("stage", []):
-        out.append("\n[[stage]]")
-        for k, v in st.items():
-            out.append(f"{k} = {value(v)}")
-    return "\n".join(out) + "\n"
+    """The scene as TOML text (tomli_w: the stages' inline tables such as `xx = { ... }`
+    come out as [stage.xx] sub-tables, the same TOML), under a comment line."""
+    return f"# {header}\n" + tomli_w.dumps(scene)
