@@ -59,7 +59,7 @@ int main(int argc, char** argv) {
   cli.add_option("--threads", threads, "Host threads for the OpenMP backend (default: all cores)")->check(CLI::Range(1, 4096));
   cli.add_flag("--no-figures", no_figures, "Do not draw figures at the end of the run");
   cli.add_flag("--profile", profile, "Time every kernel: calls, total and mean time, share of the stages' wall time (printed, and profile.csv in the output folder)");
-  cli.add_flag("--check", check, "Only read and validate the scene (exit 0 if it is valid, 2 with file:line: key: why if not)");
+  cli.add_flag("--check", check, "Only validate: the scene and every check a run makes before it writes (the sample, the time step, the stages' lengths); exit 0 if valid, 2 with file:line: key: why if not");
   CLI11_PARSE(cli, argc, argv);
   if (scene_file.empty() == resume.empty()) {
     std::cerr << "error: give a scene file, or --resume OUTDIR (not both)\n" << cli.help();
@@ -73,7 +73,7 @@ int main(int argc, char** argv) {
       if (!outdir.empty() && outdir != resume) throw std::runtime_error("--resume continues in its own folder; drop -o");
       outdir = resume;
       checkpoint = app::read_checkpoint(app::checkpoint_path(resume));
-      scene = app::parse_scene(checkpoint->text("run.scene"), checkpoint->text("run.scene_file"));
+      scene = app::parse_scene(checkpoint->text("run.scene"), checkpoint->text("run.scene_file"), false);
     } else {
       scene = app::load_scene(scene_file);
     }
@@ -81,7 +81,6 @@ int main(int argc, char** argv) {
     err << "error: " << e.what() << "\n";
     return 2;
   }
-  if (check) return 0;
   if (outdir.empty()) outdir = "results/" + std::filesystem::path(scene_file).stem().string();
 
   // Kokkos reads its own options from argv; pass the thread count that way (3.4 and 4.x).
@@ -107,6 +106,7 @@ int main(int argc, char** argv) {
     opt.figures = !no_figures;
     opt.profile = profile;
     opt.resume = checkpoint ? &*checkpoint : nullptr;
+    opt.check_only = check;
     const std::string script = std::string(DEM_SOURCE_DIR) + "/scripts/figures.py";
     if (std::filesystem::exists(script)) opt.figure_script = script;
     if (std::filesystem::exists("/usr/bin/python3")) opt.python = "/usr/bin/python3";

@@ -50,17 +50,17 @@ SummaryFields result_fields(const Scene& sc, const protocol::RunState& run) {
       control_max = std::max(control_max, err);
       controlled = true;
     }
-    if (st.out.peak_state.empty() || rows.empty()) continue;
-    // The loading curve in the direction of the driven strain.
-    const double Row::*x = d == 0 ? &Row::eps11 : d == 1 ? &Row::eps22 : &Row::gamma;
-    const double dir = st.axis(d).value > 0 ? 1 : -1;
+    if (st.out.peak_state.empty() || rows.empty() || run.starts.size() < 3 * (i + 1)) continue;
+    // The loading curve in the stage's own strain and direction; reported with the
+    // strain's and the stress's signs.
     std::vector<protocol::CurvePoint> curve;
-    for (const Row* r : rows) curve.push_back({dir * (r->*x), d == 2 ? std::abs(r->s12) : std::abs(r->q)});
+    for (const Row* r : rows) curve.push_back(protocol::load_point(st, *r, &run.starts[3 * i]));
     const protocol::CurveMeasures m = protocol::curve_measures(curve);
+    const double dir = st.direction(), sign = protocol::load_sign(st);
     const std::string y = d == 2 ? "s12" : "q_over_s0", xs = protocol::kStrainName[d];
     const std::string peak = st.out.peak_state == "peak" ? "" : st.out.peak_state + "_";
-    f.insert(f.end(), {{peak + "peak." + xs, dir * m.peak_eps11}, {peak + "peak." + y, m.peak_q},
-                       {peak + "residual." + y, m.residual_q}, {peak + "residual.onset_" + xs, dir * m.onset_eps11}});
+    f.insert(f.end(), {{peak + "peak." + xs, dir * m.peak_eps11}, {peak + "peak." + y, sign * m.peak_q},
+                       {peak + "residual." + y, sign * m.residual_q}, {peak + "residual.onset_" + xs, dir * m.onset_eps11}});
   }
   if (controlled) f.push_back({"control.stress_error_max", control_max});
   return f;

@@ -1,5 +1,7 @@
 #include "run.hpp"
 
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -89,11 +91,16 @@ class Runner : public protocol::Sink {
       configure_numerics();
     }
     particles_ = sim_.p.n;
+    if (!opt_.resume) first_step_ = sim_.steps;  // a state's own steps are not this run's
     if (sc_.ranks[0] && sc_.ranks[0] * sc_.ranks[1] != comm_.size()) {
       const int at = sc_.line_of("numerics.ranks");
       throw SceneError(fmt::format("{}{}: [numerics] ranks: a {} x {} grid needs {} ranks, this run has {}", sc_.file,
                                    at ? ":" + std::to_string(at) : "", sc_.ranks[0], sc_.ranks[1],
                                    sc_.ranks[0] * sc_.ranks[1], comm_.size()));
+    }
+    if (opt_.check_only) {
+      if (root_ && !early_log_.empty()) std::fprintf(stderr, "%s", early_log_.c_str());
+      return 0;
     }
     dem::distribute(sim_, comm_, sc_.ranks[0], sc_.ranks[1]);
     if (comm_.size() > 1) log(fmt::format("{} ranks, a {} x {} grid of the cell", comm_.size(), grid().px, grid().py));
@@ -263,6 +270,7 @@ class Runner : public protocol::Sink {
     sim_.sort_every = sc_.sort_every;
     sim_.dt = real(sc_.dt_fraction) * sim_.contact_time();
     check_time_step();
+    check_stage_lengths();
     run_.total_mass = protocol::total_mass(sim_.p);
     run_.solid_area = protocol::solid_area(sim_.p);
   }
@@ -306,6 +314,40 @@ class Runner : public protocol::Sink {
     }
   }
 
+  // A stage's step count (until.time / dt) and its snapshots' strains where its length
+  // is known: no count beyond 2^62 steps (it would overflow), no snapshot after the end
+  // a time gives (rate x time) or a step count gives (rate x steps dt).
+  void check_stage_lengths() const {
+    const double tu = sc_.units.time(), dt = double(sim_.dt);
+    for (size_t i = 0; i < sc_.stages.size(); ++i) {
+      const protocol::Stage& st = sc_.stages[i];
+      const auto where = [&](const std::string& key) {
+        const int at = sc_.line_of(fmt::format("stage[{}].{}", i, key));
+        return fmt::format("{}:{}: [stage {}] {}", sc_.file, at ? at : st.line, st.name, key);
+      };
+      double steps = HUGE_VAL;
+      if (st.until.time) {
+        steps = *st.until.time * tu / dt;
+        if (!(steps < 0x1p62))
+          throw SceneError(fmt::format("{}: {:g} t* is {:.3g} steps of dt = {:.3g} t*, more than 2^62", where("until.time"),
+                                       *st.until.time, steps, dt / tu));
+        steps = std::ceil(steps);
+      }
+      if (st.until.steps) steps = std::min(steps, double(*st.until.steps));
+      const int d = st.driver();
+      if (d < 0 || st.out.snapshots.empty() || steps == HUGE_VAL) continue;
+      if (st.strain_limit(d) && !(st.until.time || st.until.steps)) continue;
+      // The driven strain after `steps`: rate t / t* (engineering strain of xx, yy; gamma of xy).
+      const double reach = std::abs(st.axis(d).value) * steps * dt / tu;
+      const double last = std::abs(st.out.snapshots.back());
+      if (last > reach + 1e-12)  // the protocol's tolerance for a snapshot strain reached
+        throw SceneError(fmt::format("{}: the snapshot at {} {:g} would never be written: the stage ends at "
+                                     "{} {:.6g} ({} steps at the rate {:g} / t*)", where("output.snapshots"),
+                                     protocol::kStrainName[d], st.out.snapshots.back(), protocol::kStrainName[d],
+                                     st.direction() * reach, steps, st.axis(d).value));
+    }
+  }
+
   // --- checkpoints -------------------------------------------------------------
   void checkpoint() {
     ckpt::Records r;
@@ -328,8 +370,10 @@ class Runner : public protocol::Sink {
     r.put_scalar("run.total_mass", run_.total_mass);
     r.put_scalar("run.solid_area", run_.solid_area);
     r.put_scalar("run.wall_seconds", wall_seconds());
+    r.put_scalar("run.first_step", int64_t(first_step_));
     put_rows(r, "rows", run_.rows);
     put_rows(r, "ends", run_.ends);
+    r.put("run.starts", run_.starts, {run_.starts.size()});
     write_checkpoint(checkpoint_path(opt_.outdir), r);
     last_checkpoint_ = Clock::now();
   }
@@ -351,8 +395,12 @@ class Runner : public protocol::Sink {
     run_.total_mass = r.scalar<double>("run.total_mass");
     run_.solid_area = r.scalar<double>("run.solid_area");
     wall_before_ = r.scalar<double>("run.wall_seconds");
+    first_step_ = long(r.scalar<int64_t>("run.first_step"));
     run_.rows = get_rows(r, "rows");
     run_.ends = get_rows(r, "ends");
+    run_.starts = r.get<double>("run.starts", 1);
+    if (run_.starts.size() != size_t(3 * (run_.stage + (run_.ready ? 1 : 0))))
+      r.fail("record 'run.starts' does not match 'run.stage'");
     if (run_.ends.size() != size_t(run_.stage)) r.fail("records 'run.ends.*' do not match 'run.stage'");
     const std::string backend = r.text("run.backend");
     const int32_t threads = r.scalar<int32_t>("run.threads");
@@ -388,20 +436,29 @@ class Runner : public protocol::Sink {
     if (tty_) std::fprintf(stderr, "\r\033[K");
     const double wall = wall_seconds();
     SummaryFields sum = result_fields(sc_, run_);
-    sum.insert(sum.end(), {{"particles", int64_t(particles_)}, {"wall_seconds", wall}, {"steps", int64_t(sim_.steps)},
-                           {"dt", double(sim_.dt) / sc_.units.time()},
-                           {"particle_steps_per_second", wall > 0 ? double(sim_.steps) * particles_ / wall : 0.0},
+    const long steps = sim_.steps - first_step_;
+    sum.insert(sum.end(), {{"particles", int64_t(particles_)}, {"wall_seconds", wall}, {"steps", int64_t(steps)},
+                           {"start_step", int64_t(first_step_)}, {"dt", double(sim_.dt) / sc_.units.time()},
+                           {"particle_steps_per_second", wall > 0 ? double(steps) * particles_ / wall : 0.0},
                            {"ranks", int64_t(comm_.size())},
                            {"backend", std::string(dem::ExecSpace::name())},
                            {"threads", int64_t(dem::ExecSpace().concurrency())},
                            {"real", std::string(sizeof(real) == 4 ? "float" : sizeof(dem::creal) == 4 ? "mixed" : "double")},
                            {"scene_file", sc_.file}});
     write_atomic(opt_.outdir + "/summary.json", summary_json(sum, sc_));
-    log(fmt::format("done: {} steps, {:.1f} s wall, {:.3g} particle-steps/s; results in {}", sim_.steps, wall,
-                    double(sim_.steps) * particles_ / wall, opt_.outdir));
+    log(fmt::format("done: {} steps, {:.1f} s wall, {:.3g} particle-steps/s; results in {}", steps, wall,
+                    double(steps) * particles_ / wall, opt_.outdir));
     if (opt_.figures && !opt_.figure_script.empty()) {
-      const std::string cmd = opt_.python + " '" + opt_.figure_script + "' '" + opt_.outdir + "'";
-      if (std::system(cmd.c_str()) != 0) log("warning: figure generation failed (" + cmd + ")");
+      // An argument vector, no shell: any folder name is one argument, never a command.
+      std::vector<std::string> args{opt_.python, opt_.figure_script, opt_.outdir};
+      std::vector<char*> argv;
+      for (auto& a : args) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      pid_t pid = 0;
+      int status = 0;
+      const bool ok = posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) == 0 &&
+                      waitpid(pid, &status, 0) == pid && WIFEXITED(status) && WEXITSTATUS(status) == 0;
+      if (!ok) log("warning: figure generation failed (" + opt_.python + " " + opt_.figure_script + " on " + opt_.outdir + ")");
     }
   }
 
@@ -414,6 +471,7 @@ class Runner : public protocol::Sink {
   protocol::RunState run_;
   protocol::Protocol protocol_;
   double wall_before_ = 0;            // wall time before the resumed checkpoint
+  long first_step_ = 0;               // the step this run started at (a state's, or 0)
   Clock::time_point last_checkpoint_{};
   Clock::time_point start_, last_progress_{};
   long progress_steps_ = 0;

@@ -18,6 +18,7 @@ struct RunOptions {
   std::string figure_script;  // scripts/figures.py, found next to the executable's source
   std::string python = "python3";  // Debian's /usr/bin/python3 (matplotlib) where present
   const ckpt::Records* resume = nullptr;  // continue from this checkpoint
+  bool check_only = false;    // every check of the setup (sample, time step, stage lengths), then stop: writes nothing
 };
 
 // The run stopped on a numerical instability (every rank alike: a state was written).

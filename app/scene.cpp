@@ -1,6 +1,7 @@
 #include "scene.hpp"
 
 #include "scene_doc.hpp"
+#include "scene_keys.hpp"
 #include "size_table.hpp"
 
 #include <algorithm>
@@ -154,13 +155,12 @@ Reader section(const std::string& file, const toml::table& root, const char* nam
   return Reader(file, n, n ? n->as_table() : nullptr, std::string("[") + name + "]");
 }
 
-void read_sample(const Reader& r, Scene& sc) {
+void read_sample(const Reader& r, Scene& sc, bool read_files) {
   protocol::SampleSpec& s = sc.sample;
   std::string placement = "grid";
   r.string("sizes", sc.sizes, {"uniform", "uniform_area", "bidisperse", "lognormal", "table"});
   r.string("placement", placement, {"grid", "random", "state"});
-  r.only({"n", "seed", "sizes", "placement", "r_ratio", "size_ratio", "large_fraction", "sigma_ln", "max_ratio",
-          "table", "table_by", "grid_spacing", "solid_fraction", "state"},
+  r.only(keys_of({"sample"}),
          {{"mean_diameter", "moved to [units] mean_diameter"}, {"density", "moved to [units] density"}});
   // Keys that belong to one size law or one placement only.
   using Owners = std::map<std::string, std::vector<std::string>>;
@@ -200,12 +200,14 @@ void read_sample(const Reader& r, Scene& sc) {
       const auto slash = sc.file.find_last_of('/');
       if (slash != std::string::npos) sc.table = sc.file.substr(0, slash + 1) + sc.table;
     }
-    try {
-      const SizeTable t = read_size_table(sc.table);
-      d.table_d = t.d;
-      d.table_cum = t.cum;
-    } catch (const std::exception& e) {
-      r.fail(r.node("table"), "table", e.what());
+    if (read_files) {
+      try {
+        const SizeTable t = read_size_table(sc.table);
+        d.table_d = t.d;
+        d.table_cum = t.cum;
+      } catch (const std::exception& e) {
+        r.fail(r.node("table"), "table", e.what());
+      }
     }
     d.table_by_mass = sc.table_by == "mass";
   }
@@ -240,7 +242,8 @@ Axis read_axis(const Reader& r, const char* key) {
     t.number("stress", a.value, -1e6, 1e6);
   } else {
     a.mode = Axis::Mode::Rate;
-    t.number(t.has("rate") ? "rate" : "inertial", a.value, -1, 1);
+    a.inertial = t.has("inertial");
+    t.number(a.inertial ? "inertial" : "rate", a.value, -1, 1);
   }
   return a;
 }
@@ -262,11 +265,9 @@ Stage read_stage(const std::string& file, const toml::node& node, int index) {
   const Reader r(file, &node, tab, "[stage " + st.name + "]");
   const bool shake = st.kind == protocol::Kind::Shake;
   if (shake)
-    r.only({"name", "kind", "velocity", "until", "output", "set_reference"});
+    r.only(keys_of({"stage", "shake"}));
   else
-    r.only({"name", "kind", "mu", "zeta", "cohesion", "rotation", "bonds", "xx", "yy", "xy", "cell_mass", "cell_damping",
-            "max_strain_rate", "set_reference", "until", "output"},
-           {{"velocity", "only for kind = \"shake\""}});
+    r.only(keys_of({"stage", "model", "cell"}), {{"velocity", "only for kind = \"shake\""}});
   const double inf = HUGE_VAL;
   r.number("velocity", st.velocity, 0, inf);
   r.number("mu", st.mu, 0, 100);
@@ -285,11 +286,15 @@ Stage read_stage(const std::string& file, const toml::node& node, int index) {
   r.number("cell_mass", st.cell_mass, 0, inf, true);
   r.number("cell_damping", st.cell_damping, 0, 100);
   r.number("max_strain_rate", st.max_strain_rate, 0, 1);
+  // The cell's own dynamics exist only for stress-controlled components.
+  for (const char* key : {"cell_mass", "cell_damping", "max_strain_rate"})
+    if (r.has(key) && !st.stress_controlled())
+      r.fail(r.node(key), key, "does nothing: no component of this stage is stress-controlled (the cell moves only at its rates)");
 
   const Reader u = r.sub("until");
   protocol::Until& un = st.until;
   if (shake) u.only({"time", "steps"});
-  else u.only({"eps11", "eps22", "gamma", "time", "steps", "equilibrium", "sin_phi", "tau_over_sigma", "check_every"});
+  else u.only(keys_of({"until"}));
   u.number("eps11", un.eps11, -0.9, 0.9);
   u.number("eps22", un.eps22, -0.9, 0.9);
   u.number("gamma", un.gamma, -100, 100);
@@ -304,7 +309,7 @@ Stage read_stage(const std::string& file, const toml::node& node, int index) {
       un.equilibrium = *b;
     } else {
       const Reader e = u.sub("equilibrium");
-      e.only({"stress_tolerance", "ke_ratio", "unbalanced"});
+      e.only(keys_of({"equilibrium"}));
       un.equilibrium = true;
       e.number("stress_tolerance", un.stress_tolerance, 0, 1, true);
       e.number("ke_ratio", un.ke_ratio, 0, 1, true);
@@ -327,6 +332,19 @@ Stage read_stage(const std::string& file, const toml::node& node, int index) {
                                "compression positive, from the stage start)");
     if (*lim == 0) u.fail(u.node(key), key, "must not be 0 (the stage's strain starts at 0)");
   }
+  // s12 resists the shear that drives it (positive on positive gamma): a stress ratio of
+  // the other sign is never reached.
+  if (un.tau_over_sigma && (st.xy.moves() || st.xy.mode == Axis::Mode::Stress)) {
+    const double drive = st.xy.value;
+    if (drive != 0 && (*un.tau_over_sigma > 0) != (drive > 0))
+      u.fail(u.node("tau_over_sigma"), "tau_over_sigma",
+             std::string("has the opposite sign of the shear ") + (st.xy.moves() ? "rate" : "stress target") +
+                 " of xy: s12 is positive when it resists positive gamma, so this ratio is never reached");
+  }
+  if (u.has("check_every") && !st.measured_end())
+    u.fail(u.node("check_every"), "check_every",
+           "does nothing: the stage has no measured condition (equilibrium, sin_phi, tau_over_sigma or a strain of a "
+           "component not driven at a rate)");
   const bool ends = un.time || un.steps || (drv >= 0 && st.strain_limit(drv));
   if (!ends)
     r.fail(u.table() ? u.node("equilibrium") ? u.node("equilibrium") : nullptr : nullptr, "until",
@@ -336,7 +354,7 @@ Stage read_stage(const std::string& file, const toml::node& node, int index) {
 
   const Reader o = r.sub("output");
   protocol::Output& out = st.out;
-  o.only({"rows", "every_steps", "every", "snapshots", "start_state", "end_state", "peak_state"});
+  o.only(keys_of({"stage_output"}));
   o.integer("rows", out.rows, 1, 1000000);
   o.integer("every_steps", out.every_steps, 1, 1L << 40);
   o.number("every", out.every, 0, 100, true);
@@ -375,7 +393,7 @@ Scene load_scene(const std::string& path) {
   return parse_scene(text.str(), path);
 }
 
-Scene parse_scene(const std::string& text, const std::string& path) {
+Scene parse_scene(const std::string& text, const std::string& path, bool read_files) {
   Scene sc;
   sc.file = path;
   sc.text = text;
@@ -398,21 +416,21 @@ Scene parse_scene(const std::string& text, const std::string& path) {
   }
 
   const Reader un = section(path, root, "units");
-  un.only({"sigma0", "mean_diameter", "density"});
+  un.only(keys_of({"units"}));
   un.number("sigma0", sc.units.sigma0, 0, HUGE_VAL, true);
   un.number("mean_diameter", sc.units.mean_diameter, 1e-6, 1e6);
   un.number("density", sc.units.density, 1e-6, 1e6);
   sc.sample.mean_diameter = sc.units.mean_diameter;
 
-  read_sample(section(path, root, "sample"), sc);
+  read_sample(section(path, root, "sample"), sc, read_files);
 
   const Reader c = section(path, root, "contact");
-  c.only({"kappa", "kn_over_kt"}, {{"zeta", "is a stage's: set zeta in each [[stage]]"}});
+  c.only(keys_of({"contact"}), {{"zeta", "is a stage's: set zeta in each [[stage]]"}});
   c.number("kappa", sc.kappa, 0, HUGE_VAL, true);
   c.number("kn_over_kt", sc.kn_over_kt, 0, HUGE_VAL, true);
 
   const Reader nm = section(path, root, "numerics");
-  nm.only({"integrator", "dt_fraction", "skin", "sort_every", "check_stability", "ranks"});
+  nm.only(keys_of({"numerics"}));
   long sort_every = sc.sort_every;
   nm.string("integrator", sc.integrator, {"gear", "verlet"});
   nm.number("dt_fraction", sc.dt_fraction, 0, 1, true);
@@ -430,7 +448,7 @@ Scene parse_scene(const std::string& text, const std::string& path) {
   sc.sample.skin = sc.skin * sc.units.mean_diameter;
 
   const Reader out = section(path, root, "output");
-  out.only({"progress_seconds", "checkpoint_minutes", "checkpoint_steps"});
+  out.only(keys_of({"output"}));
   out.number("progress_seconds", sc.progress_seconds, 0, HUGE_VAL, true);
   out.number("checkpoint_minutes", sc.checkpoint_minutes, 0, HUGE_VAL);
   out.integer("checkpoint_steps", sc.checkpoint_steps, 0, 1L << 62);
@@ -441,6 +459,7 @@ Scene parse_scene(const std::string& text, const std::string& path) {
     throw SceneError(path + (stages ? ":" + std::to_string(stages->source().begin.line) : "") +
                      ": [[stage]]: a scene needs at least one [[stage]] (docs/scene.md)");
   std::map<std::string, int> names, labels{{"blowup", 0}};
+  bool bonds_may_exist = !sc.from_state.empty();
   for (size_t i = 0; i < list->size(); ++i) {
     Stage st = read_stage(path, *list->get(i), int(i));
     const Reader r(path, list->get(i), list->get(i)->as_table(), "[stage " + st.name + "]");
@@ -459,6 +478,16 @@ Scene parse_scene(const std::string& text, const std::string& path) {
                                       (labels[l] ? "by the stage at line " + std::to_string(labels[l]) : "on a blow-up"));
       labels[l] = st.line;
     }
+    // Cohesion acts on bonds only: a stage with cohesion needs bonds that may exist (made
+    // by this or an earlier stage with bonds = "all", or in a starting state).
+    if (st.bonds == protocol::Bonds::All) bonds_may_exist = true;
+    if (st.bonds == protocol::Bonds::None) bonds_may_exist = false;
+    if (st.cohesion > 0 && !bonds_may_exist)
+      r.fail(r.node("cohesion"), "cohesion",
+             st.bonds == protocol::Bonds::None
+                 ? "does nothing: bonds = \"none\" removes every bond at the stage start"
+                 : "does nothing: no bond exists (no earlier stage makes bonds with bonds = \"all\", and the sample "
+                   "does not start from a state); set bonds = \"all\" to bond the touching pairs");
     sc.stages.push_back(std::move(st));
   }
   return sc;

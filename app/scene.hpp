@@ -56,6 +56,8 @@ struct Scene {
 // Reads and validates a scene; throws SceneError naming file, line and key.
 Scene load_scene(const std::string& path);
 // The same for scene text; `path` names it in messages and anchors relative paths.
-Scene parse_scene(const std::string& text, const std::string& path);
+// read_files = false (a resumed run, whose checkpoint holds every radius): the size
+// table is not read.
+Scene parse_scene(const std::string& text, const std::string& path, bool read_files = true);
 
 }  // namespace app

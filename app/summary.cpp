@@ -19,7 +19,7 @@ toml::array array_of(const std::vector<double>& v) {
 
 void put_axis(toml::table& t, const char* key, const Axis& a) {
   if (a.mode == Axis::Mode::Fixed) t.insert(key, "fixed");
-  else t.insert(key, toml::table{{a.mode == Axis::Mode::Stress ? "stress" : "rate", a.value}});
+  else t.insert(key, toml::table{{a.mode == Axis::Mode::Stress ? "stress" : a.inertial ? "inertial" : "rate", a.value}});
 }
 
 }  // namespace
@@ -37,18 +37,21 @@ toml::table effective_scene(const Scene& sc) {
   if (!sc.from_state.empty()) { sample.insert("placement", "state"); sample.insert("state", sc.from_state); }
   else if (s.placement == protocol::SampleSpec::Placement::Grid) { sample.insert("placement", "grid"); sample.insert("grid_spacing", s.grid_spacing); }
   else { sample.insert("placement", "random"); sample.insert("solid_fraction", s.solid_fraction); }
+  toml::table numerics{{"integrator", sc.integrator}, {"dt_fraction", sc.dt_fraction}, {"skin", sc.skin},
+                       {"sort_every", sc.sort_every}, {"check_stability", sc.check_stability}};
+  if (sc.ranks[0]) numerics.insert("ranks", toml::array{sc.ranks[0], sc.ranks[1]});
   toml::table t{
       {"units", toml::table{{"sigma0", sc.units.sigma0}, {"mean_diameter", sc.units.mean_diameter}, {"density", sc.units.density}}},
       {"sample", sample},
       {"contact", toml::table{{"kappa", sc.kappa}, {"kn_over_kt", sc.kn_over_kt}}},
-      {"numerics", toml::table{{"integrator", sc.integrator}, {"dt_fraction", sc.dt_fraction}, {"skin", sc.skin},
-                               {"sort_every", sc.sort_every}, {"check_stability", sc.check_stability}}},
+      {"numerics", numerics},
       {"output", toml::table{{"progress_seconds", sc.progress_seconds}, {"checkpoint_minutes", sc.checkpoint_minutes},
                              {"checkpoint_steps", int64_t(sc.checkpoint_steps)}}}};
   toml::array stages;
   for (const auto& st : sc.stages) {
     const auto& u = st.until;
-    toml::table until{{"check_every", int64_t(u.check_every)}};
+    // Only the keys that act in this stage: the parser refuses the others.
+    toml::table until;
     if (u.eps11) until.insert("eps11", *u.eps11);
     if (u.eps22) until.insert("eps22", *u.eps22);
     if (u.gamma) until.insert("gamma", *u.gamma);
@@ -59,9 +62,15 @@ toml::table effective_scene(const Scene& sc) {
     if (u.equilibrium)
       until.insert("equilibrium", toml::table{{"stress_tolerance", u.stress_tolerance}, {"ke_ratio", u.ke_ratio},
                                               {"unbalanced", u.unbalanced}});
+    if (st.measured_end()) until.insert("check_every", int64_t(u.check_every));
     const auto& o = st.out;
-    toml::table out{{"rows", int64_t(o.rows)}, {"every_steps", int64_t(o.every_steps)}, {"every", o.every},
-                    {"snapshots", array_of(o.snapshots)}, {"start_state", o.start_state}, {"end_state", o.end_state}, {"peak_state", o.peak_state}};
+    toml::table out;
+    if (o.rows) out.insert("rows", int64_t(o.rows));
+    if (o.every_steps) out.insert("every_steps", int64_t(o.every_steps));
+    if (o.every > 0) out.insert("every", o.every);
+    if (!o.snapshots.empty()) out.insert("snapshots", array_of(o.snapshots));
+    for (auto&& [k, v] : {std::pair{"start_state", &o.start_state}, {"end_state", &o.end_state}, {"peak_state", &o.peak_state}})
+      if (!v->empty()) out.insert(k, *v);
     toml::table stage{{"name", st.name}, {"until", until}, {"output", out}, {"set_reference", st.set_reference}};
     if (st.kind == protocol::Kind::Shake) {
       stage.insert("kind", "shake");
@@ -69,10 +78,13 @@ toml::table effective_scene(const Scene& sc) {
     } else {
       stage.insert("kind", "cell");
       const char* bonds = st.bonds == protocol::Bonds::All ? "all" : st.bonds == protocol::Bonds::None ? "none" : "keep";
-      for (auto&& [k, v] : toml::table{{"mu", st.mu}, {"zeta", st.zeta}, {"cohesion", st.cohesion},
-                                       {"rotation", st.rotation}, {"bonds", bonds}, {"cell_mass", st.cell_mass},
-                                       {"cell_damping", st.cell_damping}, {"max_strain_rate", st.max_strain_rate}})
+      for (auto&& [k, v] : toml::table{{"mu", st.mu}, {"zeta", st.zeta}, {"rotation", st.rotation}, {"bonds", bonds}})
         stage.insert(k, v);
+      if (st.cohesion > 0) stage.insert("cohesion", st.cohesion);
+      if (st.stress_controlled())
+        for (auto&& [k, v] : toml::table{{"cell_mass", st.cell_mass}, {"cell_damping", st.cell_damping},
+                                         {"max_strain_rate", st.max_strain_rate}})
+          stage.insert(k, v);
       put_axis(stage, "xx", st.xx);
       put_axis(stage, "yy", st.yy);
       put_axis(stage, "xy", st.xy);
@@ -81,6 +93,12 @@ toml::table effective_scene(const Scene& sc) {
   }
   t.insert("stage", std::move(stages));
   return t;
+}
+
+std::string effective_scene_toml(const Scene& scene) {
+  std::ostringstream os;
+  os << effective_scene(scene) << "\n";
+  return os.str();
 }
 
 std::string summary_json(const SummaryFields& fields, const Scene& scene) {

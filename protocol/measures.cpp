@@ -19,6 +19,15 @@ double solid_area(const dem::Particles& p) {
                                   KOKKOS_LAMBDA(int i, double& acc) { acc += M_PI * rad(i) * rad(i); });
 }
 
+double load_sign(const Stage& st) { return st.driver() == 1 ? -st.direction() : st.direction(); }
+
+CurvePoint load_point(const Stage& st, const Row& r, const double* start) {
+  const int d = st.driver();
+  const double dir = st.direction();
+  const double x = d == 0 ? r.eps11 : d == 1 ? r.eps22 : r.gamma;
+  return {dir * (x - start[d < 0 ? 0 : d]), load_sign(st) * (d == 2 ? r.s12 : r.q)};
+}
+
 CurveMeasures curve_measures(const std::vector<CurvePoint>& curve) {
   CurveMeasures m;
   if (curve.empty()) return m;

@@ -51,7 +51,7 @@ struct StageLoop {
   dem::Mat2 h_start;           // cell at its start: the origin of the stage's strains
   double next_out = 0;         // next row: stage strain (Output::every) or stage step
   long next_snap = 0;          // index of the next snapshot strain
-  double peak = -std::numeric_limits<double>::infinity();  // largest q (|s12|) of its rows
+  double peak = -std::numeric_limits<double>::infinity();  // largest resisting stress of its rows (CurvePoint y)
 };
 
 struct RunState {
@@ -61,6 +61,7 @@ struct RunState {
   RunFrame frame;
   std::vector<Row> rows;       // every row so far
   std::vector<Row> ends;       // the state at the end of each finished stage
+  std::vector<double> starts;  // run-frame strains (eps11, eps22, gamma) at each stage's start, 3 a stage
   double total_mass = 0, solid_area = 0;
 };
 

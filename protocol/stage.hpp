@@ -31,6 +31,7 @@ struct Axis {
   enum class Mode { Fixed, Rate, Stress };
   Mode mode = Mode::Fixed;
   double value = 0;
+  bool inertial = false;  // the rate was given as the inertial number (the same value: I = rate t*)
   bool moves() const { return mode == Mode::Rate && value != 0; }
 };
 
@@ -96,6 +97,19 @@ struct Stage {
   // The component driven at a constant rate that measures the stage's strain: 0 xx, 1 yy,
   // 2 xy (the first that moves), -1 for none.
   int driver() const { return xx.moves() ? 0 : yy.moves() ? 1 : xy.moves() ? 2 : -1; }
+  // Direction in which the driven strain runs: +1 or -1 (+1 without a driver).
+  double direction() const { const int d = driver(); return d >= 0 && axis(d).value < 0 ? -1 : 1; }
+  // A component is stress-controlled: the cell's mass, damping and rate cap act.
+  bool stress_controlled() const {
+    return xx.mode == Axis::Mode::Stress || yy.mode == Axis::Mode::Stress || xy.mode == Axis::Mode::Stress;
+  }
+  // The stage ends on a measured condition (tested every check_every steps): equilibrium,
+  // a stress ratio, or a strain of a component not driven at a rate.
+  bool measured_end() const {
+    bool m = until.equilibrium || until.sin_phi || until.tau_over_sigma;
+    for (int k = 0; k < 3; ++k) m = m || (k != driver() && strain_limit(k));
+    return m;
+  }
   const Axis& axis(int k) const { return k == 0 ? xx : k == 1 ? yy : xy; }
   const std::optional<double>& strain_limit(int k) const { return k == 0 ? until.eps11 : k == 1 ? until.eps22 : until.gamma; }
 };

@@ -24,11 +24,11 @@ namespace {
 
 constexpr double kNone = std::numeric_limits<double>::infinity();
 
-// Direction in which the stage's driven strain runs: +1 or -1.
-double direction(const Stage& st) {
-  const int d = st.driver();
-  return d >= 0 && st.axis(d).value < 0 ? -1 : 1;
-}
+// The shear stress s12 / sigma0 of a compression-positive stress: positive when it does
+// positive work on positive gamma (the top moving +x), as s11 and s22 do on compressive
+// eps11 and eps22. It is -(Sigma12 + Sigma21) / 2 of the compression-positive Sigma.
+double shear_stress(const Mat2& s, double s0) { return (0.0 - 0.5 * double(s.xy + s.yx)) / s0; }  // 0 - x: never -0
+
 // A strain running in direction `dir` has reached `target`.
 bool reached(double e, double target, double dir) { return dir > 0 ? e >= target : e <= target; }
 
@@ -46,7 +46,7 @@ void Protocol::run(const std::vector<Stage>& stages, Sink& sink) {
     const Stage& st = stages[size_t(run_.stage)];
     run_.frame.stage = st.name;
     if (!run_.ready) {
-      begin(st, run_.stage, run_.stage == 0);
+      begin(st, run_.stage, run_.stage == 0, &sink);
       run_.ready = true;
       if (!st.out.start_state.empty()) sink.state(st.out.start_state);
     }
@@ -60,8 +60,27 @@ void Protocol::run(const std::vector<Stage>& stages, Sink& sink) {
   }
 }
 
-void Protocol::begin(const Stage& st, int index, bool first_init) {
+void Protocol::begin(const Stage& st, int index, bool first_init, Sink* sink) {
   set_cell_control(st);
+  // A stage that does not model rotation has no spins: those an earlier stage left are
+  // set to zero (they would stay constant and count as kinetic energy that never decays).
+  const bool rotates = st.kind == Kind::Cell && st.rotation && st.mu > 0;
+  if (!rotates) {
+    auto om = sim_.p.omega;
+    double spin = 0;
+    Kokkos::parallel_reduce("dem::max_spin", Kokkos::RangePolicy<dem::ExecSpace>(0, sim_.p.n),
+                            KOKKOS_LAMBDA(int i, double& m) { m = dem::max(m, double(dem::abs(om(i)))); },
+                            Kokkos::Max<double>(spin));
+    if (sim_.halo) spin = sim_.halo->comm().max(spin);
+    if (spin > 0) {
+      Kokkos::deep_copy(sim_.p.omega, 0);
+      Kokkos::deep_copy(sim_.p.alpha, 0);
+      Kokkos::deep_copy(sim_.p.alpha3, 0);
+      if (sink)
+        sink->log(fmt::format("{}: the stage models no rotation; the spins of the earlier stage (up to {:.3g} t*^-1) "
+                              "are set to zero", st.name, spin * units_.time()));
+    }
+  }
   if (st.kind == Kind::Shake) {
     sim_.model = dem::ModelFlags::none();
     sim_.contact.mu = 0; sim_.contact.f0 = 0; sim_.contact.zeta = 0;
@@ -71,7 +90,7 @@ void Protocol::begin(const Stage& st, int index, bool first_init) {
     const dem::ModelFlags m = dem::ModelFlags::none()
                                   .with_friction(st.mu > 0)
                                   .with_cohesion(st.cohesion > 0)
-                                  .with_rotation(st.rotation && st.mu > 0)
+                                  .with_rotation(rotates)
                                   .with_damping(st.zeta > 0);
     const real mu = real(st.mu), f0 = real(st.cohesion * units_.mean_diameter * units_.sigma0), zeta = real(st.zeta);
     const dem::ModelFlags& o = sim_.model;
@@ -100,7 +119,8 @@ void Protocol::set_cell_control(const Stage& st) {
       const Axis& a = st.axis(k);
       if (a.mode == Axis::Mode::Stress) {
         c.mode[comp[k]] = Control::Stress;
-        dem::comp(c.sigma_ext, comp[k]) = real(a.value * units_.sigma0);
+        // xy: the target is the reported s12, the opposite of the compression-positive Sigma12.
+        dem::comp(c.sigma_ext, comp[k]) = real((k == 2 ? -a.value : a.value) * units_.sigma0);
       } else if (a.mode == Axis::Mode::Rate) {
         const double rate = units_.strain_rate(a.value);
         dem::comp(c.rate, comp[k]) = k == 0 ? real(-rate * h.xx) : k == 1 ? real(-rate * h.yy) : real(rate * h.yy);
@@ -120,7 +140,9 @@ void Protocol::start_stage(const Stage& st) {
   L = StageLoop{};
   L.t0 = double(sim_.time);
   L.h_start = sim_.cell.h;
-  const double dir = direction(st);
+  run_.starts.resize(size_t(3 * run_.stage));
+  for (int k = 0; k < 3; ++k) run_.starts.push_back(strain(L.h_start, run_.frame.h_ref, k));
+  const double dir = st.direction();
   const auto& snaps = st.out.snapshots;
   while (size_t(L.next_snap) < snaps.size() && dir * snaps[size_t(L.next_snap)] <= 1e-12) ++L.next_snap;
 }
@@ -129,13 +151,12 @@ void Protocol::advance_stage(const Stage& st, Sink& sink) {
   StageLoop& L = run_.loop;
   const Until& u = st.until;
   const int drv = st.driver();
-  const double dir = direction(st), tu = units_.time();
+  const double dir = st.direction(), tu = units_.time();
   long fixed = -1;  // the stage's length in steps when a time or a step count ends it
   if (u.time) fixed = long(std::ceil(*u.time * tu / sim_.dt));
   if (u.steps) fixed = fixed < 0 ? *u.steps : std::min(fixed, *u.steps);
   const long every = st.out.rows > 0 ? std::max(1L, fixed / st.out.rows) : st.out.every_steps;
-  bool checks = u.equilibrium || u.sin_phi || u.tau_over_sigma;
-  for (int k = 0; k < 3; ++k) checks = checks || (k != drv && st.strain_limit(k));
+  const bool checks = st.measured_end();
   const long check = u.check_every;
   const auto& snaps = st.out.snapshots;
   const double e_end = drv >= 0 && st.strain_limit(drv) ? *st.strain_limit(drv) : kNone;
@@ -190,7 +211,7 @@ bool Protocol::measured_end(const Stage& st, Sink& sink) {
       const double lim = *st.strain_limit(k);
       if (reached(strain(sim_.cell.h, run_.loop.h_start, k), lim, lim < 0 ? -1 : 1)) return true;
     }
-  const double s11 = s.xx / s0, s22 = s.yy / s0, s12 = 0.5 * (s.xy + s.yx) / s0;
+  const double s11 = s.xx / s0, s22 = s.yy / s0, s12 = shear_stress(s, s0);
   if (u.sin_phi && reached((s11 - s22) / (s11 + s22), *u.sin_phi, *u.sin_phi < 0 ? -1 : 1)) return true;
   if (u.tau_over_sigma && reached(s12 / s22, *u.tau_over_sigma, *u.tau_over_sigma < 0 ? -1 : 1)) return true;
   if (!u.equilibrium) return false;
@@ -212,7 +233,7 @@ void Protocol::record(const Stage& st, Sink& sink) {
   const Row& r = run_.rows.back();
   sink.row(r);
   if (!st.out.peak_state.empty()) {
-    const double v = st.driver() == 2 ? std::abs(r.s12) : std::abs(r.q);
+    const double v = load_point(st, r, &run_.starts[size_t(3 * run_.stage)]).q;
     if (v > run_.loop.peak) {
       run_.loop.peak = v;
       sink.state(st.out.peak_state);
@@ -235,7 +256,7 @@ Row Protocol::measure(const std::string& stage) const {
   const double s0 = units_.sigma0;
   const Mat2 st = sim_.last.stress();
   r.s11 = st.xx / s0; r.s22 = st.yy / s0;
-  r.s12 = 0.5 * (st.xy + st.yx) / s0;
+  r.s12 = shear_stress(st, s0);
   r.q = r.s11 - r.s22;
   r.e = void_ratio(double(sim_.cell.area()), run_.solid_area);
   const dem::Halo* halo = sim_.halo.get();
@@ -341,7 +362,7 @@ long Protocol::steps_before(const Stage& st, double target) const {
   const double de = units_.strain_rate(std::abs(st.axis(d).value)) * double(sim_.dt);
   if (!(de > 0)) return 1;
   const double e = strain(sim_.cell.h, run_.loop.h_start, d);
-  return std::max(1L, long(std::min(1e9, std::floor(direction(st) * (target - e) / de))) - 1);
+  return std::max(1L, long(std::min(1e9, std::floor(st.direction() * (target - e) / de))) - 1);
 }
 
 }  // namespace protocol

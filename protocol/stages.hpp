@@ -40,7 +40,7 @@ class Protocol {
   // One stage: its setup (begin: the cell control, the contact model and bonds, a fresh
   // loop), then steps until it ends (advance_stage). The parts of the setup are there
   // for callers that set the contact model themselves (tests).
-  void begin(const Stage& st, int index, bool first_init);
+  void begin(const Stage& st, int index, bool first_init, Sink* sink = nullptr);
   void set_cell_control(const Stage& st);  // modes, rates from the current h, targets, m_h, eta
   void start_stage(const Stage& st);       // the loop state: step 0, strain origin here
   void advance_stage(const Stage& st, Sink& sink);

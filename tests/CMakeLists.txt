@@ -204,6 +204,7 @@ endif()
 if(TARGET dem_biaxial AND TARGET dem_analyze)
   add_subdirectory(study)
 endif()
+add_subdirectory(python)  # the study and figure scripts' helpers (no build)
 
 # Sample generation (host-only, no Kokkos): gtest's own main, since main.cpp brings Kokkos up.
 if(TARGET dem_sample)

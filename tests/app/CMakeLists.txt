@@ -2,7 +2,14 @@
 if(TARGET dem_app)
   add_executable(dem_app_tests ${PROJECT_SOURCE_DIR}/tests/main.cpp test_scene.cpp test_units.cpp test_measures.cpp test_outputs.cpp)
   target_link_libraries(dem_app_tests PRIVATE dem_app GTest::gtest)
-  target_compile_definitions(dem_app_tests PRIVATE DEM_BIAXIAL_EXE="$<TARGET_FILE:dem_biaxial>")
+  # What a scene's stages report against what they ask for (runs of the app; nlohmann-json reads summary.json).
+  find_package(nlohmann_json 3 QUIET)
+  if(TARGET nlohmann_json::nlohmann_json)
+    target_sources(dem_app_tests PRIVATE test_semantics.cpp)
+    target_link_libraries(dem_app_tests PRIVATE nlohmann_json::nlohmann_json)
+  endif()
+  target_compile_definitions(dem_app_tests PRIVATE DEM_BIAXIAL_EXE="$<TARGET_FILE:dem_biaxial>"
+                             DEM_SCENE_DOC="${PROJECT_SOURCE_DIR}/docs/scene.md" DEM_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
   add_dependencies(dem_app_tests dem_biaxial)
   gtest_discover_tests(dem_app_tests DISCOVERY_TIMEOUT 60)
 endif()

@@ -4,13 +4,17 @@
 # small_before_stages.csv (made by 882a611, the last commit with the fixed protocol)
 # byte for byte. Since then the file's comment line is gone (the header is the first
 # line) and two last columns, gamma and epsv_area, were added; both are dropped before
-# comparing.
+# comparing, and the reference's s12 (column 9) changes sign: s12 is now positive when
+# it resists positive gamma (docs/scene.md), the opposite of the compression-positive
+# Sigma12 that 882a611 wrote.
 # Usage: same_as_before.sh DEM_BIAXIAL WORKDIR
 set -euo pipefail
 exe=$1 work=$2 ref=$(dirname "$0")/reference
 rm -rf "$work" && mkdir -p "$work"
 "$exe" "$ref/small.toml" -o "$work/run" --no-figures > "$work/log" 2>&1 || { cat "$work/log"; exit 1; }
-grep -v '^#' "$ref/small_before_stages.csv" > "$work/before.csv"
+grep -v '^#' "$ref/small_before_stages.csv" |
+  awk -F, 'BEGIN { OFS = "," } NR > 1 { if ($9 ~ /^-/) $9 = substr($9, 2); else if ($9 != "0") $9 = "-" $9 } { print }' \
+  > "$work/before.csv"
 sed 's/,[^,]*,[^,]*$//' "$work/run/timeseries.csv" > "$work/now.csv"
 head -1 "$work/run/timeseries.csv" | grep -q ',gamma,epsv_area$' || { echo "last columns are not gamma,epsv_area"; exit 1; }
 if ! cmp "$work/before.csv" "$work/now.csv"; then

@@ -2,10 +2,15 @@
 // non-zero and writes nothing.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <map>
+#include <set>
 #include <string>
 
 #include "app_run.hpp"
 #include "scene.hpp"
+#include "scene_keys.hpp"
+#include "summary.hpp"
 
 namespace fs = std::filesystem;
 using apptest::TempDir;
@@ -327,3 +332,56 @@ TEST(App, HelpListsOptions) {
     EXPECT_NE(text.find(opt), std::string::npos) << opt;
 }
 #endif
+
+// docs/scene.md documents exactly the keys the parser takes: the keys of the tables
+// under each section's heading against app::scene_keys().
+TEST(Scene, DocumentedKeysAreTheParsedKeys) {
+  std::ifstream in(DEM_SCENE_DOC);
+  ASSERT_TRUE(in) << DEM_SCENE_DOC;
+  const std::vector<std::pair<std::string, std::vector<const char*>>> sections{
+      {"## Units: `[units]`", {"units"}},
+      {"## The sample: `[sample]`", {"sample"}},
+      {"## Contact stiffness: `[contact]`", {"contact"}},
+      {"## Numerics: `[numerics]`", {"numerics"}},
+      {"## Bookkeeping: `[output]`", {"output"}},
+      {"## Stages: `[[stage]]`", {"stage"}},
+      {"### `kind = \"shake\"`", {"shake"}},
+      {"### `kind = \"cell\"`: what is modelled", {"model"}},
+      {"### `kind = \"cell\"`: the cell", {"cell"}},
+      {"### `until`: when a stage ends", {"until", "equilibrium"}},
+      {"### `output`: what a stage writes", {"stage_output"}}};
+  std::map<std::string, std::set<std::string>> documented;
+  std::string heading;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("#", 0) == 0) heading = line;
+    if (line.rfind("| `", 0) != 0) continue;
+    const size_t end = line.find('`', 3);
+    documented[heading].insert(line.substr(3, end - 3));
+  }
+  for (const auto& [h, tables] : sections) {
+    std::set<std::string> want;
+    for (const char* t : tables) want.merge(std::set<std::string>(app::scene_keys().at(t)));
+    EXPECT_EQ(documented[h], want) << "docs/scene.md, " << h;
+  }
+}
+
+// The effective scene that summary.json echoes is a scene: each shipped scene's echo
+// parses, and its own echo is the same text.
+TEST(Scene, EchoOfEveryShippedSceneParsesToItself) {
+  int scenes = 0;
+  for (const auto& e : fs::directory_iterator(DEM_SCENES_DIR)) {
+    if (e.path().extension() != ".toml") continue;
+    const app::Scene sc = app::load_scene(e.path().string());
+    const std::string echo = app::effective_scene_toml(sc);
+    app::Scene again;
+    try {
+      again = app::parse_scene(echo, e.path().string());
+    } catch (const app::SceneError& err) {
+      ADD_FAILURE() << e.path() << ": the echo is refused: " << err.what() << "\n" << echo;
+      continue;
+    }
+    EXPECT_EQ(app::effective_scene_toml(again), echo) << e.path();
+    ++scenes;
+  }
+  EXPECT_GE(scenes, 7);
+}
