@@ -50,7 +50,14 @@ SummaryFields result_fields(const Scene& sc, const protocol::RunState& run) {
       control_max = std::max(control_max, err);
       controlled = true;
     }
-    if (st.out.peak_state.empty() || rows.empty() || run.starts.size() < 3 * (i + 1)) continue;
+    if (run.starts.size() < 3 * (i + 1)) continue;
+    // Snapshots beyond the strain at which the stage ended (on a measured condition).
+    const double end = protocol::load_point(st, run.ends[i], &run.starts[3 * i]).eps11;
+    std::string missing;
+    for (double x : st.out.snapshots)
+      if (st.direction() * x > end + 1e-12) missing += (missing.empty() ? "" : " ") + protocol::snapshot_label(d, x);
+    if (!missing.empty()) f.push_back({at + "snapshots_not_written", missing});
+    if (st.out.peak_state.empty() || rows.empty()) continue;
     // The loading curve in the stage's own strain and direction; reported with the
     // strain's and the stress's signs.
     std::vector<protocol::CurvePoint> curve;

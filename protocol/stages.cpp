@@ -195,6 +195,12 @@ void Protocol::advance_stage(const Stage& st, Sink& sink) {
     if (end) break;
     sink.step_done();
   }
+  if (size_t(L.next_snap) < snaps.size()) {
+    std::string labels;
+    for (size_t k = size_t(L.next_snap); k < snaps.size(); ++k) labels += " " + snapshot_label(drv, snaps[k]);
+    sink.log(fmt::format("{}: ended at {} {:.6g} before its snapshots{}: not written", st.name, kStrainName[drv],
+                         strain(sim_.cell.h, L.h_start, drv), labels));
+  }
   if (u.equilibrium && fixed >= 0 && L.step >= fixed)
     sink.log(fmt::format("{}: equilibrium criteria not met after time {:g} t* ({} steps); continuing", st.name,
                          double(L.step) * sim_.dt / tu, L.step));

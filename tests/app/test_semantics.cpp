@@ -11,7 +11,9 @@
 #include <vector>
 
 #include "app_run.hpp"
+#include "scene.hpp"
 #include "state_files.hpp"
+#include "summary.hpp"
 
 namespace fs = std::filesystem;
 using apptest::TempDir;
@@ -237,4 +239,32 @@ TEST(Semantics, FiguresForAnyFolderName) {
   EXPECT_TRUE(fs::exists(out / "figures")) << log;
   EXPECT_FALSE(fs::exists(d.path / "pwned"));
   EXPECT_FALSE(fs::exists(fs::current_path() / "pwned"));
+}
+
+// Item 4: a stage that ends on a measured condition before its snapshots says so in
+// run.log and lists them in summary.json.
+TEST(Semantics, SnapshotsAfterAMeasuredEndAreListed) {
+  TempDir d;
+  const AppRun r = run_scene(d, from_iso("[[stage]]\nname = \"load\"\n" + kLoad + "xx = { inertial = 1e-3 }\n"
+                                         "until = { eps11 = 0.05, sin_phi = 0.2 }\n"
+                                         "output = { snapshots = [0.04, 0.05] }\n"));
+  ASSERT_EQ(r.rc, 0) << r.log;
+  const double e = r.column("load", "eps11").back();
+  ASSERT_LT(e, 0.04) << "sin_phi = 0.2 is mobilised before 4 %";
+  EXPECT_EQ(r.summary()["stages"]["load"]["snapshots_not_written"].get<std::string>(), "eps04.00 eps05.00");
+  EXPECT_NE(r.log.find("load: ended at eps11"), std::string::npos) << r.log;
+  EXPECT_FALSE(fs::exists(r.out / "state" / "eps04.00"));
+}
+
+// The effective scene echoed in summary.json reruns to the same rows, byte for byte.
+TEST(Semantics, EchoedSceneRerunsToTheSameRows) {
+  TempDir d;
+  const std::string f = d.write("s.toml", apptest::small_scene());
+  int rc = -1;
+  std::string log = apptest::app_output("--threads 1 --no-figures " + f + " -o " + (d.path / "a").string(), &rc);
+  ASSERT_EQ(rc, 0) << log;
+  const std::string echo = d.write("echo.toml", app::effective_scene_toml(app::load_scene(f)));
+  log = apptest::app_output("--threads 1 --no-figures " + echo + " -o " + (d.path / "b").string(), &rc);
+  ASSERT_EQ(rc, 0) << log;
+  EXPECT_EQ(apptest::read_file(d.path / "a" / "timeseries.csv"), apptest::read_file(d.path / "b" / "timeseries.csv"));
 }
