@@ -58,7 +58,8 @@ def snakemake_command(folder, engine):
             sbatch.append(f"--time={engine.time}")
         sbatch += engine.extra
         cmd += ["--cluster", " ".join(sbatch),
-                "--cluster-status", f"/usr/bin/python3 {shlex.quote(os.path.join(ROOT, 'study', 'slurm_status.py'))}",
+                "--cluster-status", " ".join(shlex.quote(c) for c in ["/usr/bin/python3", os.path.join(ROOT, "study", "slurm_status.py"),
+                                                                          "--folder", os.path.abspath(folder)]),
                 "--cluster-cancel", "scancel", "--jobs", str(engine.jobs),
                 "--latency-wait", "60", "--max-status-checks-per-second", "2"]
     else:
@@ -77,7 +78,7 @@ def run(folder, engine):
     with subprocess.Popen(cmd, stderr=subprocess.PIPE, text=True) as p:
         for line in p.stderr:  # Snakemake's progress, passed on as it comes
             locked = locked or "cannot be locked" in line or "LockException" in line
-            if not engine.quiet:
+            if not engine.quiet or line.startswith("[slurm]"):  # slurm_status.py: why a job failed
                 sys.stderr.write(line)
     if locked:
         print(f"[study] {folder} is locked: another study runs there, or one was interrupted "
