@@ -83,7 +83,7 @@ class Runner : public protocol::Sink {
       restore(*opt_.resume);
     } else {
       if (!sc_.from_state.empty()) {
-        read_state(sc_.from_state, sim_, run_.frame);
+        run_.continues = read_state(sc_.from_state, sim_, run_.frame);
         check_state_units();
       } else {
         generate();

@@ -63,19 +63,24 @@ void write_state(const std::string& dir, const std::string& label, const dem::Si
   auto pj = Kokkos::create_mirror_view_and_copy(H, nl.pair_j);
   auto ft = Kokkos::create_mirror_view_and_copy(H, nl.ft);
   auto coh = Kokkos::create_mirror_view_and_copy(H, nl.cohesive);
+  auto touching = Kokkos::create_mirror_view_and_copy(H, nl.touching);
+  // The contacts of the last force evaluation (those the rows count, with every pair's
+  // history), their forces at the written positions: the corrector moved the disks
+  // after that evaluation, so an overlap may have shrunk (or opened) since.
   std::string con = std::string(kContactHeader) + "\n";
   int ncontacts = 0;
+  const double mu = sim.model.friction ? double(sim.contact.mu) : 0.0;
   for (int k = 0; k < nl.n_pairs; ++k) {
+    if (!touching(k)) continue;
     const int i = pi(k), j = pj(k);
     const dem::Vec2 l = h * dem::min_image(dem::Vec2{s(j, 0) - s(i, 0), s(j, 1) - s(i, 1)});
     const double d = std::sqrt(double(dem::dot(l, l)));
-    const double delta = double(r(i) + r(j)) - d;
-    if (delta < 0) continue;
-    const double fel = sim.contact.kn * delta;
+    const double fel = sim.contact.kn * std::max(0.0, double(r(i) + r(j)) - d);
     const double fn = fel - (coh(k) ? double(sim.contact.f0) : 0.0);
+    const double spring = double(ft(k)), ftan = std::clamp(spring, -mu * fel, mu * fel);
     const dem::Vec2 xi = h * dem::Vec2{s(i, 0), s(i, 1)};
-    con += fmt::format("{},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{}\n", gid(i), gid(j), xi.x,
-                       xi.y, l.x, l.y, fel, fn, ft(k), coh(k));
+    con += fmt::format("{},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{},{:.17g}\n", gid(i), gid(j),
+                       xi.x, xi.y, l.x, l.y, fel, fn, ftan, coh(k), spring);
     ++ncontacts;
   }
 
@@ -87,6 +92,10 @@ void write_state(const std::string& dir, const std::string& label, const dem::Si
   meta.kn = double(sim.contact.kn); meta.kt = double(sim.contact.kt);
   meta.mu = double(sim.contact.mu); meta.f0 = double(sim.contact.f0);
   meta.density = double(p.material.rho);
+  meta.has_model = true;
+  meta.friction = sim.model.friction; meta.cohesion = sim.model.cohesion;
+  meta.rotation = sim.model.rotation; meta.damping = sim.model.damping;
+  meta.zeta = double(sim.contact.zeta);
 
   const std::string final_dir = dir + "/" + label;
   const std::string tmp = dir + "/." + label + ".tmp";
@@ -98,7 +107,7 @@ void write_state(const std::string& dir, const std::string& label, const dem::Si
   replace_dir(tmp, final_dir);
 }
 
-void read_state(const std::string& dir, dem::Simulation& sim, RunFrame& frame) {
+bool read_state(const std::string& dir, dem::Simulation& sim, RunFrame& frame) {
   const StateFiles st = read_state_files(dir);
   const StateMeta& meta = st.meta;
   const int n = meta.n;
@@ -140,7 +149,8 @@ void read_state(const std::string& dir, dem::Simulation& sim, RunFrame& frame) {
 
   // Pair history by global ids, restored into the freshly built list.
   const Table& ct = st.contacts;
-  const size_t ki = ct.col("i"), kj = ct.col("j"), kft = ct.col("ft"), kco = ct.col("cohesive");
+  const bool has_spring = std::find(ct.names.begin(), ct.names.end(), "spring") != ct.names.end();
+  const size_t ki = ct.col("i"), kj = ct.col("j"), kft = ct.col(has_spring ? "spring" : "ft"), kco = ct.col("cohesive");
   std::unordered_map<long, std::pair<double, int>> hist;
   for (const auto& c : ct.rows) {
     long gi = long(c[ki]), gj = long(c[kj]);
@@ -162,6 +172,11 @@ void read_state(const std::string& dir, dem::Simulation& sim, RunFrame& frame) {
   }
   Kokkos::deep_copy(sim.nl.ft, ft);
   Kokkos::deep_copy(sim.nl.cohesive, coh);
+  if (!meta.has_model) return false;
+  sim.model = dem::ModelFlags::none().with_friction(meta.friction).with_cohesion(meta.cohesion)
+                  .with_rotation(meta.rotation).with_damping(meta.damping);
+  sim.contact.mu = real(meta.mu); sim.contact.f0 = real(meta.f0); sim.contact.zeta = real(meta.zeta);
+  return true;
 }
 
 }  // namespace app

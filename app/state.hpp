@@ -15,6 +15,8 @@ using protocol::RunFrame;
 void write_state(const std::string& dir, const std::string& label, const dem::Simulation& sim,
                  const RunFrame& frame);
 // Loads a snapshot into sim (particles, cell, history) and frame. Throws on any mismatch.
-void read_state(const std::string& dir, dem::Simulation& sim, RunFrame& frame);
+// True when the state records the contact model that wrote it (then set in sim): a run
+// from it continues its dynamics where the first stage keeps that model.
+bool read_state(const std::string& dir, dem::Simulation& sim, RunFrame& frame);
 
 }  // namespace app

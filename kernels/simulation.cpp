@@ -61,6 +61,22 @@ void Simulation::initialize() {
   cell.hdd = cell.acceleration(last.stress());
 }
 
+void Simulation::resume() {
+  nl.builds = 0;
+  rebuild_if_needed(-1);
+  // compute_forces updates the pair history: evaluated on copies, the state's kept.
+  const auto keep = [](const auto& v) {
+    auto c = Kokkos::create_mirror(typename std::decay_t<decltype(v)>::memory_space(), v);
+    Kokkos::deep_copy(c, v);
+    return c;
+  };
+  auto ft = keep(nl.ft); auto coh = keep(nl.cohesive); auto touching = keep(nl.touching); auto fij = keep(nl.fij);
+  last = compute_forces(model, contact, p, nl, cell, 0);
+  if (halo) add_ranks(*halo, last);
+  Kokkos::deep_copy(nl.ft, ft); Kokkos::deep_copy(nl.cohesive, coh);
+  Kokkos::deep_copy(nl.touching, touching); Kokkos::deep_copy(nl.fij, fij);
+}
+
 void Simulation::run(long n) {
   real d2max = -1;
   for (long k = 0; k < n; ++k) d2max = advance(d2max, k + 1 < n);

@@ -34,6 +34,11 @@ class Simulation {
   // consistent with the state before the first step. Clears the tangential springs if
   // the model has no friction and the bonds if it has no cohesion.
   void initialize();
+  // The start of a run from a state that a run with this model wrote: the neighbour list
+  // and the force sums (last) at the current positions, leaving the integrator's
+  // derivatives, the springs, bonds and contact flags of the state as they are, so that
+  // the run continues the one that wrote it (initialize would recompute them here).
+  void resume();
   void step() { run(1); }
   // n steps. All but the last run the next step's particle predictor in the same pass as
   // this step's corrector (the same arithmetic as separate passes, one pass over the

@@ -63,6 +63,7 @@ struct RunState {
   std::vector<Row> ends;       // the state at the end of each finished stage
   std::vector<double> starts;  // run-frame strains (eps11, eps22, gamma) at each stage's start, 3 a stage
   double total_mass = 0, solid_area = 0;
+  bool continues = false;      // started from a state that records its model: a first stage with that model resumes it
 };
 
 }  // namespace protocol

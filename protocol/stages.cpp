@@ -46,7 +46,7 @@ void Protocol::run(const std::vector<Stage>& stages, Sink& sink) {
     const Stage& st = stages[size_t(run_.stage)];
     run_.frame.stage = st.name;
     if (!run_.ready) {
-      begin(st, run_.stage, run_.stage == 0, &sink);
+      begin(st, run_.stage, run_.stage == 0 && !run_.continues, &sink);
       run_.ready = true;
       if (!st.out.start_state.empty()) sink.state(st.out.start_state);
     }
@@ -100,6 +100,7 @@ void Protocol::begin(const Stage& st, int index, bool first_init, Sink* sink) {
     sim_.model = m;
     sim_.contact.mu = mu; sim_.contact.f0 = f0; sim_.contact.zeta = zeta;
     if (changed) sim_.initialize();
+    else if (index == 0 && run_.continues) sim_.resume();
     if (st.bonds == Bonds::All) sim_.make_contacts_cohesive();
     if (st.bonds == Bonds::None) Kokkos::deep_copy(sim_.nl.cohesive, 0);
   }

@@ -37,6 +37,9 @@ std::string format_meta(const StateMeta& m) {
                    {"stress", array_of(m.stress)}, {"kn", m.kn},
                    {"kt", m.kt}, {"mu", m.mu}, {"f0", m.f0}, {"density", m.density}};
   std::ostringstream ms;
+  if (m.has_model)
+    meta.insert("model", toml::table{{"friction", m.friction}, {"cohesion", m.cohesion}, {"rotation", m.rotation},
+                                     {"damping", m.damping}, {"zeta", m.zeta}});
   ms << meta << "\n";
   return ms.str();
 }
@@ -66,6 +69,12 @@ StateMeta read_meta(const std::string& file) {
   m.mu = meta["mu"].value_or(0.0); m.f0 = meta["f0"].value_or(0.0);
   m.density = meta["density"].value_or(1.0);
   if (!(m.density > 0) || !std::isfinite(m.density)) throw std::runtime_error(file + ": density: must be positive");
+  if (const toml::table* model = meta["model"].as_table()) {
+    m.has_model = true;
+    m.friction = (*model)["friction"].value_or(false); m.cohesion = (*model)["cohesion"].value_or(false);
+    m.rotation = (*model)["rotation"].value_or(false); m.damping = (*model)["damping"].value_or(false);
+    m.zeta = (*model)["zeta"].value_or(0.0);
+  }
   return m;
 }
 
@@ -77,14 +86,14 @@ size_t Table::col(const std::string& name) const {
 
 namespace {
 
-Table read_table(const std::string& path, const std::string& header) {
+Table read_table(const std::string& path, const std::string& header, const std::string& older = "") {
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot open");
   Table t;
   t.file = path;
   std::string line;
   std::getline(in, line);
-  if (line != header) throw std::runtime_error(path + ": unexpected header (not a dem2d state file?)");
+  if (line != header && (older.empty() || line != older)) throw std::runtime_error(path + ": unexpected header (not a dem2d state file?)");
   std::istringstream hs(line);
   for (std::string name; std::getline(hs, name, ',');) t.names.push_back(name);
   const size_t ncol = t.names.size();
@@ -125,7 +134,8 @@ StateFiles read_state_files(const std::string& dir) {
       throw std::runtime_error(st.particles.file + ": global ids must be 0..n-1, each once");
     seen[size_t(g)] = 1;
   }
-  st.contacts = read_table(dir + "/contacts.csv", kContactHeader);
+  // States written before the spring column had their springs in ft.
+  st.contacts = read_table(dir + "/contacts.csv", kContactHeader, "i,j,xi,yi,lx,ly,fel,fn,ft,cohesive");
   const size_t ci = st.contacts.col("i"), cj = st.contacts.col("j");
   for (const auto& w : st.contacts.rows)
     if (!(w[ci] >= 0 && w[ci] < n && w[cj] >= 0 && w[cj] < n && w[ci] != w[cj]))

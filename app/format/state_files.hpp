@@ -21,12 +21,20 @@ struct StateMeta {
   Mat4 h{}, hd{}, hdd{}, hddd{}, h_ref{}, stress{};
   double kn = 0, kt = 0, mu = 0, f0 = 0;
   double density = 1;  // rho of the disks (states written before it was kept: 1)
+  // The contact model of the stage that wrote it ([model]; absent in states written before
+  // it was kept: has_model false), so that a run from the state continues its dynamics.
+  bool has_model = false, friction = false, cohesion = false, rotation = false, damping = false;
+  double zeta = 0;
 };
 
 // The CSV headers, in the order the writer writes the columns.
 inline const char* const kParticleHeader =
     "gid,r,x,y,vx,vy,theta,omega,dux,duy,sx,sy,imx,imy,s0x,s0y,sdx,sdy,sddx,sddy,s3x,s3y,alpha,alpha3";
-inline const char* const kContactHeader = "i,j,xi,yi,lx,ly,fel,fn,ft,cohesive";
+// Contacts: the pairs in contact at the last force evaluation. Geometry and forces at the
+// written positions (fel = kn max(delta, 0), fn = fel - F0 [cohesive], ft the tangential
+// force, within mu fel); spring: the tangential spring of the pair history, which a run
+// from the state continues (it may exceed mu fel where the last evaluation's overlap did).
+inline const char* const kContactHeader = "i,j,xi,yi,lx,ly,fel,fn,ft,cohesive,spring";
 
 // A CSV file's numbers by row, and its columns by name.
 struct Table {

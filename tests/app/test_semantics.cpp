@@ -268,3 +268,50 @@ TEST(Semantics, EchoedSceneRerunsToTheSameRows) {
   ASSERT_EQ(rc, 0) << log;
   EXPECT_EQ(apptest::read_file(d.path / "a" / "timeseries.csv"), apptest::read_file(d.path / "b" / "timeseries.csv"));
 }
+
+// Item 9: a state holds one consistent set. Its contacts are the pairs the rows count
+// (n_contacts), with forces at the written positions that satisfy Coulomb, and a run
+// started from it continues the run that wrote it: 30 steps on, positions and
+// velocities agree with the uninterrupted run to round-off (measured: 0 after one step,
+// 2e-15 (Gear) and 9e-14 (Verlet) of the largest speed after 30; the neighbour list is
+// rebuilt, so sums run in another order and the difference then grows as the packing's
+// dynamics amplify it). Re-initialising the accelerations at the state, as runs from a
+// state did, gave 3e-6 and 2e-4 after 30 steps.
+TEST(Semantics, RunFromAStateContinuesTheRunThatWroteIt) {
+  for (const std::string integrator : {"gear", "verlet"}) {
+    TempDir d;
+    const std::string numerics = "[numerics]\nintegrator = \"" + integrator + "\"\n";
+    const std::string shear = "mu = 0.5\nzeta = 0.1\ncohesion = 1.0\nyy = { stress = 1 }\ncell_mass = 0.002\n"
+                              "xx = \"fixed\"\nxy = { inertial = 1e-3 }\n";
+    const std::string more = "[[stage]]\nname = \"more\"\n" + shear + "until = { steps = 30 }\noutput = { end_state = \"end\" }\n";
+    const AppRun a = run_scene(d, from_iso(numerics + "[[stage]]\nname = \"shear\"\n" + shear +
+                                           "until = { gamma = 0.01 }\noutput = { end_state = \"mid\" }\n" + more));
+    ASSERT_EQ(a.rc, 0) << a.log;
+    TempDir e;
+    const AppRun b = run_scene(e, "[sample]\nplacement = \"state\"\nstate = \"" + (a.out / "state" / "mid").string() +
+                                      "\"\n[output]\ncheckpoint_minutes = 0\n" + numerics + more);
+    ASSERT_EQ(b.rc, 0) << b.log;
+    const app::StateFiles sa = app::read_state_files((a.out / "state" / "end").string());
+    const app::StateFiles sb = app::read_state_files((b.out / "state" / "end").string());
+    ASSERT_EQ(sa.meta.step, sb.meta.step);
+    const auto& pa = sa.particles;
+    std::vector<const std::vector<double>*> by_gid(size_t(sa.meta.n));
+    for (const auto& w : sb.particles.rows) by_gid[size_t(w[pa.col("gid")])] = &w;
+    double dx = 0, dv = 0, vmax = 0;
+    for (const auto& w : pa.rows) {
+      const auto& u = *by_gid[size_t(w[pa.col("gid")])];
+      for (const char* c : {"x", "y"}) dx = std::max(dx, std::abs(w[pa.col(c)] - u[pa.col(c)]));
+      for (const char* c : {"vx", "vy"}) {
+        dv = std::max(dv, std::abs(w[pa.col(c)] - u[pa.col(c)]));
+        vmax = std::max(vmax, std::abs(w[pa.col(c)]));
+      }
+    }
+    EXPECT_LT(dx, 1e-12) << integrator;
+    EXPECT_LT(dv, 1e-10 * vmax) << integrator;
+
+    // The contacts: as many as the row counts; Coulomb at the written positions.
+    const auto& c = sa.contacts;
+    EXPECT_EQ(double(c.rows.size()), a.column("more", "n_contacts").back()) << integrator;
+    for (const auto& w : c.rows) EXPECT_LE(std::abs(w[c.col("ft")]), 0.5 * w[c.col("fel")] * (1 + 1e-12)) << integrator;
+  }
+}
