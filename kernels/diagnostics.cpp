@@ -87,7 +87,8 @@ real max_relative_overlap(const Particles& p, const NeighborList& nl, const Cell
   return halo ? real(halo->comm().max(double(mx))) : mx;
 }
 
-Coordination coordination(const Particles& p, const NeighborList& nl, int min_contacts, const Halo* halo) {
+Coordination coordination(const Particles& p, const NeighborList& nl, int min_contacts, const Halo* halo,
+                          std::vector<char>* rattlers_out) {
   const auto H = Kokkos::HostSpace();
   auto pi = Kokkos::create_mirror_view_and_copy(H, nl.pair_i);
   auto pj = Kokkos::create_mirror_view_and_copy(H, nl.pair_j);
@@ -141,6 +142,7 @@ Coordination coordination(const Particles& p, const NeighborList& nl, int min_co
       peel();
     }
   }
+  if (rattlers_out) rattlers_out->assign(removed.begin(), removed.begin() + n);
   int rattlers = 0, kept_links = 0;
   for (int i = 0; i < n; ++i) rattlers += removed[size_t(i)];
   // Recount contacts between kept particles (simple and exact).
@@ -155,6 +157,22 @@ Coordination coordination(const Particles& p, const NeighborList& nl, int min_co
   out.z = total > 0 ? real(2 * v[0] / total) : 0;
   out.z_no_rattlers = kept > 0 ? real(2 * v[2] / kept) : 0;
   return out;
+}
+
+real kinetic_energy_without(const Particles& p, const Cell& cell, const std::vector<char>& excluded, const Halo* halo) {
+  const auto H = Kokkos::HostSpace();
+  auto v = Kokkos::create_mirror_view_and_copy(H, p.v);
+  auto om = Kokkos::create_mirror_view_and_copy(H, p.omega);
+  auto r = Kokkos::create_mirror_view_and_copy(H, p.radius);
+  const Mat2 h = cell.h;
+  double ke[1] = {0};
+  for (int i = 0; i < p.n; ++i) {
+    if (excluded[size_t(i)]) continue;
+    const Vec2 vr = h * Vec2{v(i, 0), v(i, 1)};
+    ke[0] += 0.5 * double(p.material.mass(r(i))) * double(dot(vr, vr)) + 0.5 * double(p.material.inertia(r(i))) * double(om(i)) * double(om(i));
+  }
+  add_ranks(halo, ke);
+  return real(ke[0]);
 }
 
 }  // namespace dem

@@ -5,6 +5,8 @@
 #include "contact_law.hpp"
 #include "neighbor.hpp"
 
+#include <vector>
+
 namespace dem {
 
 class Halo;
@@ -36,6 +38,13 @@ struct Coordination {
 // removed recursively (across ranks: rounds of local peeling and ghost flag exchange
 // until no rank removes more; the same fixed point). Uses the touching flags of the last
 // force evaluation.
-Coordination coordination(const Particles& p, const NeighborList& nl, int min_contacts, const Halo* halo = nullptr);
+// rattlers (optional): set to the flags of the owned particles, 1 for a rattler.
+Coordination coordination(const Particles& p, const NeighborList& nl, int min_contacts, const Halo* halo = nullptr,
+                          std::vector<char>* rattlers = nullptr);
+
+// Kinetic energy (translation and rotation) of the owned particles whose flag is 0, over
+// all ranks: the load-bearing disks' when the flags are coordination's rattlers.
+real kinetic_energy_without(const Particles& p, const Cell& cell, const std::vector<char>& excluded,
+                            const Halo* halo = nullptr);
 
 }  // namespace dem

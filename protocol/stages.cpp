@@ -228,7 +228,11 @@ bool Protocol::measured_end(const Stage& st, Sink& sink) {
   if (st.xy.mode == Axis::Mode::Stress) ds = std::max(ds, std::abs(s12 - st.xy.value));
   const dem::Halo* halo = sim_.halo.get();
   const auto en = dem::energies(sim_.p, sim_.nl, sim_.cell, sim_.contact, halo);
-  const double ke = double(en.kinetic_translation + en.kinetic_rotation);
+  // The kinetic energy of the load-bearing disks: a rattler (SPEC.md's rule, as z without
+  // rattlers counts them) moves or spins freely in its cage and need not come to rest.
+  std::vector<char> rattler;
+  dem::coordination(sim_.p, sim_.nl, min_contacts(), halo, &rattler);
+  const double ke = double(dem::kinetic_energy_without(sim_.p, sim_.cell, rattler, halo));
   const double ker = en.elastic > 0 ? ke / double(en.elastic) : 1;
   const double unb = double(dem::unbalanced_force(sim_.p, sim_.nl, sim_.cell, sim_.contact, halo));
   sink.progress(fmt::format("|S/s0-T| {:.1e} ke/el {:.1e} unb {:.1e}", ds, ker, unb), -1);
@@ -267,7 +271,7 @@ Row Protocol::measure(const std::string& stage) const {
   r.q = r.s11 - r.s22;
   r.e = void_ratio(double(sim_.cell.area()), run_.solid_area);
   const dem::Halo* halo = sim_.halo.get();
-  const auto co = dem::coordination(sim_.p, sim_.nl, sim_.model.friction && sim_.contact.mu > 0 ? 2 : 3, halo);
+  const auto co = dem::coordination(sim_.p, sim_.nl, min_contacts(), halo);
   r.z = double(co.z); r.z_nr = double(co.z_no_rattlers);
   r.contacts = co.contacts;
   r.cohesive = sim_.last.cohesive;

@@ -115,6 +115,9 @@ Constructed constructed() {
   fill(nl.pair_j, [&](auto& v, int k) { v(k) = c.pairs[size_t(k)].j; });
   fill(nl.ft, [&](auto& v, int k) { v(k) = real(c.pairs[size_t(k)].ft); });
   fill(nl.cohesive, [&](auto& v, int k) { v(k) = c.pairs[size_t(k)].cohesive; });
+  // Contact flags of the last force evaluation (a state lists these pairs): all but (4, 5).
+  nl.touching = dem::View1<int>("touching", c.pairs.size());
+  fill(nl.touching, [&](auto& v, int k) { v(k) = k != 2; });
   // Strain frame: a reference cell and unwrapped reference positions by gid.
   c.frame.stage = "biaxial";
   c.frame.h_ref = {real(10.25), real(1.25), real(-0.5), real(9.5)};
@@ -264,6 +267,8 @@ void write_app_state(const std::string& state_dir, const analysis::Snapshot& sn)
   fill(nl.pair_j, [&](auto& v, int k) { v(k) = local(sn.c[size_t(k)].j); });
   fill(nl.ft, [&](auto& v, int k) { v(k) = real(sn.c[size_t(k)].ft); });
   fill(nl.cohesive, [&](auto& v, int k) { v(k) = sn.c[size_t(k)].cohesive ? 1 : 0; });
+  nl.touching = dem::View1<int>("touching", np);  // a snapshot's contacts: all in contact
+  Kokkos::deep_copy(nl.touching, 1);
   app::RunFrame frame;
   frame.stage = sn.stage;
   frame.h_ref = {real(sn.h_ref(0, 0)), real(sn.h_ref(0, 1)), real(sn.h_ref(1, 0)), real(sn.h_ref(1, 1))};

@@ -315,3 +315,20 @@ TEST(Semantics, RunFromAStateContinuesTheRunThatWroteIt) {
     for (const auto& w : c.rows) EXPECT_LE(std::abs(w[c.col("ft")]), 0.5 * w[c.col("fel")] * (1 + 1e-12)) << integrator;
   }
 }
+
+// Item 2: a frictional compression ends on equilibrium: the kinetic energy criterion is
+// measured over the load-bearing disks (rattlers spin freely in their cages and never
+// stop; with them counted this stage ran to its time limit of 1000 t*: measured 3000 t*
+// without meeting it on 400 disks).
+TEST(Semantics, FrictionalCompressionEndsOnEquilibrium) {
+  TempDir d;
+  const AppRun r = run_scene(d, "[sample]\nn = 400\nseed = 3\n[output]\ncheckpoint_minutes = 0\n"
+                                "[[stage]]\nname = \"shake\"\nkind = \"shake\"\nuntil = { time = 2 }\n"
+                                "[[stage]]\nname = \"compress\"\nmu = 0.3\nzeta = 0.1\nxx = { stress = 1 }\n"
+                                "yy = { stress = 1 }\ncell_damping = 0.1\nmax_strain_rate = 1e-2\n"
+                                "until = { equilibrium = true, time = 1000 }\n");
+  ASSERT_EQ(r.rc, 0) << r.log;
+  EXPECT_EQ(r.log.find("equilibrium criteria not met"), std::string::npos) << r.log;
+  EXPECT_LT(r.column("compress", "time").back(), 500);
+  EXPECT_NEAR(r.column("compress", "s11").back(), 1, 1e-3);
+}
