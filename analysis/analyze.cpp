@@ -174,7 +174,8 @@ int analyze_run(const std::string& run_dir, const AnalyzeOptions& opt) {
       write_atomic(vdir + "/" + label + "_particles.vtp", particles_vtp(st));
       write_atomic(vdir + "/" + label + "_contacts.vtp", contacts_vtp(sn, seg));
       write_atomic(vdir + "/" + label + "_cell.vtp", cell_vtp(sn));
-      const double t = sn.eps11();
+      // The run's time: it grows in every run (eps11 stays 0 in shear, and goes back in cycles).
+      const double t = sn.time;
       if (!repeat) {
       pvd_all.push_back({t, 0, label + "_particles.vtp", "particles"});
       pvd_all.push_back({t, 1, label + "_contacts.vtp", "contacts"});

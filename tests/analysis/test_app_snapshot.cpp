@@ -302,15 +302,18 @@ TEST(AnalyzeAppStates, RunFolderEndToEnd) {
     iso.c.push_back(c);
   }
   iso.step = 500;
+  iso.time = 5;
   // A state before the bonding (the end of the compression): no bond of iso exists yet,
   // so none is broken there, whatever its contacts.
   Snapshot pre = iso;
   pre.label = "compressed";
   pre.step = 100;
+  pre.time = 1;  // the same eps11 as iso: the VTK series must still tell them apart
   for (auto& c : pre.c) c.cohesive = false;
   Snapshot fin = iso;
   fin.label = "final";
   fin.step = 1000;
+  fin.time = 10;
   const Direction d = make_direction(h, 1, -1);
   Mat2 F;
   F << 0.97, 0, 0, 1.02;
@@ -388,6 +391,11 @@ TEST(AnalyzeAppStates, RunFolderEndToEnd) {
                         "analysis/orientation_iso.csv", "vtk/final_particles.vtp", "vtk/final_contacts.vtp",
                         "vtk/series.pvd"})
     EXPECT_TRUE(std::filesystem::exists(dir + "/" + f)) << f;
+  // The series' time is the run's: one distinct, growing time a state.
+  const std::string series = read_text(dir + "/vtk/particles.pvd");
+  const size_t t1 = series.find("timestep=\"1\""), t5 = series.find("timestep=\"5\""), t10 = series.find("timestep=\"10\"");
+  EXPECT_TRUE(t1 != std::string::npos && t5 != std::string::npos && t10 != std::string::npos && t1 < t5 && t5 < t10)
+      << series;
   std::filesystem::remove_all(dir);
 }
 
