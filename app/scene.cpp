@@ -74,10 +74,10 @@ class Reader {
       fail(n, key, os.str());
     }
   }
-  void number(const char* key, std::optional<double>& out, double lo, double hi) const {
+  void number(const char* key, std::optional<double>& out, double lo, double hi, bool lo_open = false) const {
     if (!has(key)) return;
     double x = 0;
-    number(key, x, lo, hi);
+    number(key, x, lo, hi, lo_open);
     out = x;
   }
 
@@ -125,6 +125,31 @@ class Reader {
       else fail(&e, key, std::string("expected numbers, got ") + type_name(e));
       if (!(x >= lo && x <= hi)) fail(&e, key, "entries must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
       out.push_back(x);
+    }
+  }
+
+  // Every key of `keys` that has a place in t (Key::ref), by its type and range.
+  template <class T> void values(const std::vector<Key<T>>& keys, T& t) const {
+    for (const Key<T>& k : keys) {
+      if (!k.ref || !has(k.name)) continue;
+      const Key<T>& key = k;  // not the loop variable: clang 14 cannot capture a structured name
+      std::visit(
+          [&](auto* v) {
+            using V = std::remove_pointer_t<decltype(v)>;
+            if constexpr (std::is_same_v<V, double> || std::is_same_v<V, std::optional<double>>) {
+              number(key.name, *v, key.lo, key.hi, key.lo_open);
+            } else if constexpr (std::is_same_v<V, bool>) {
+              boolean(key.name, *v);
+            } else if constexpr (std::is_same_v<V, std::string>) {
+              string(key.name, *v, key.choices);
+            } else {  // long, int, std::optional<long>
+              long x = 0;
+              integer(key.name, x, long(key.lo), long(key.hi));
+              if constexpr (std::is_same_v<V, int>) *v = int(x);
+              else *v = x;
+            }
+          },
+          k.ref(t));
     }
   }
 
@@ -268,13 +293,9 @@ Stage read_stage(const std::string& file, const toml::node& node, int index) {
     r.only(keys_of({"stage", "shake"}));
   else
     r.only(keys_of({"stage", "model", "cell"}), {{"velocity", "only for kind = \"shake\""}});
-  const double inf = HUGE_VAL;
-  r.number("velocity", st.velocity, 0, inf);
-  r.number("mu", st.mu, 0, 100);
-  r.number("zeta", st.zeta, 0, 0.99);
-  r.number("cohesion", st.cohesion, 0, 1e6);
-  r.boolean("rotation", st.rotation);
-  r.boolean("set_reference", st.set_reference);
+  const Schema& keys = schema();
+  r.values(keys.stage, st);
+  r.values(shake ? keys.shake : keys.model, st);
   std::string bonds = "keep";
   r.string("bonds", bonds, {"keep", "all", "none"});
   st.bonds = bonds == "all" ? protocol::Bonds::All : bonds == "none" ? protocol::Bonds::None : protocol::Bonds::Keep;
@@ -283,9 +304,7 @@ Stage read_stage(const std::string& file, const toml::node& node, int index) {
   st.xx = read_axis(r, "xx");
   st.yy = read_axis(r, "yy");
   st.xy = read_axis(r, "xy");
-  r.number("cell_mass", st.cell_mass, 0, inf, true);
-  r.number("cell_damping", st.cell_damping, 0, 100);
-  r.number("max_strain_rate", st.max_strain_rate, 0, 1);
+  if (!shake) r.values(keys.cell, st);
   // The cell's own dynamics exist only for stress-controlled components.
   for (const char* key : {"cell_mass", "cell_damping", "max_strain_rate"})
     if (r.has(key) && !st.stress_controlled())
@@ -295,15 +314,7 @@ Stage read_stage(const std::string& file, const toml::node& node, int index) {
   protocol::Until& un = st.until;
   if (shake) u.only({"time", "steps"});
   else u.only(keys_of({"until"}));
-  u.number("eps11", un.eps11, -0.9, 0.9);
-  u.number("eps22", un.eps22, -0.9, 0.9);
-  u.number("gamma", un.gamma, -100, 100);
-  u.number("time", un.time, 0, inf);
-  if (un.time && !(*un.time > 0)) u.fail(u.node("time"), "time", "must be > 0");
-  if (u.has("steps")) { long k = 0; u.integer("steps", k, 1, 1L << 62); un.steps = k; }
-  u.number("sin_phi", un.sin_phi, -1, 1);
-  u.number("tau_over_sigma", un.tau_over_sigma, -100, 100);
-  u.integer("check_every", un.check_every, 1, 1000000);
+  u.values(keys.until, un);
   if (const toml::node* eq = u.node("equilibrium")) {
     if (auto b = eq->value_exact<bool>()) {
       un.equilibrium = *b;
@@ -311,9 +322,7 @@ Stage read_stage(const std::string& file, const toml::node& node, int index) {
       const Reader e = u.sub("equilibrium");
       e.only(keys_of({"equilibrium"}));
       un.equilibrium = true;
-      e.number("stress_tolerance", un.stress_tolerance, 0, 1, true);
-      e.number("ke_ratio", un.ke_ratio, 0, 1, true);
-      e.number("unbalanced", un.unbalanced, 0, 1, true);
+      e.values(keys.equilibrium, un);
     }
   }
   // A stage must surely end: a time, a step count, or a strain limit of the driven
@@ -355,13 +364,8 @@ Stage read_stage(const std::string& file, const toml::node& node, int index) {
   const Reader o = r.sub("output");
   protocol::Output& out = st.out;
   o.only(keys_of({"stage_output"}));
-  o.integer("rows", out.rows, 1, 1000000);
-  o.integer("every_steps", out.every_steps, 1, 1L << 40);
-  o.number("every", out.every, 0, 100, true);
+  o.values(keys.stage_output, out);
   o.numbers("snapshots", out.snapshots, -100, 100);
-  o.string("start_state", out.start_state);
-  o.string("end_state", out.end_state);
-  o.string("peak_state", out.peak_state);
   const int ways = int(o.has("rows")) + int(o.has("every_steps")) + int(o.has("every"));
   if (ways > 1) o.fail(nullptr, "", "give one of rows, every_steps, every");
   if (out.rows && !(un.time || un.steps))
@@ -416,28 +420,20 @@ Scene parse_scene(const std::string& text, const std::string& path, bool read_fi
   }
 
   const Reader un = section(path, root, "units");
+  const Schema& keys = schema();
   un.only(keys_of({"units"}));
-  un.number("sigma0", sc.units.sigma0, 0, HUGE_VAL, true);
-  un.number("mean_diameter", sc.units.mean_diameter, 1e-6, 1e6);
-  un.number("density", sc.units.density, 1e-6, 1e6);
+  un.values(keys.units, sc);
   sc.sample.mean_diameter = sc.units.mean_diameter;
 
   read_sample(section(path, root, "sample"), sc, read_files);
 
   const Reader c = section(path, root, "contact");
   c.only(keys_of({"contact"}), {{"zeta", "is a stage's: set zeta in each [[stage]]"}});
-  c.number("kappa", sc.kappa, 0, HUGE_VAL, true);
-  c.number("kn_over_kt", sc.kn_over_kt, 0, HUGE_VAL, true);
+  c.values(keys.contact, sc);
 
   const Reader nm = section(path, root, "numerics");
   nm.only(keys_of({"numerics"}));
-  long sort_every = sc.sort_every;
-  nm.string("integrator", sc.integrator, {"gear", "verlet"});
-  nm.number("dt_fraction", sc.dt_fraction, 0, 1, true);
-  nm.number("skin", sc.skin, 0, 10, true);
-  nm.integer("sort_every", sort_every, 0, 1000000);
-  nm.boolean("check_stability", sc.check_stability);
-  sc.sort_every = int(sort_every);
+  nm.values(keys.numerics, sc);
   std::vector<double> grid;
   nm.numbers("ranks", grid, 1, 65536);
   if (!grid.empty()) {
@@ -449,9 +445,7 @@ Scene parse_scene(const std::string& text, const std::string& path, bool read_fi
 
   const Reader out = section(path, root, "output");
   out.only(keys_of({"output"}));
-  out.number("progress_seconds", sc.progress_seconds, 0, HUGE_VAL, true);
-  out.number("checkpoint_minutes", sc.checkpoint_minutes, 0, HUGE_VAL);
-  out.integer("checkpoint_steps", sc.checkpoint_steps, 0, 1L << 62);
+  out.values(keys.output, sc);
 
   const toml::node* stages = root.get("stage");
   const toml::array* list = stages ? stages->as_array() : nullptr;

@@ -4,6 +4,7 @@
 
 #include "build_info.hpp"
 #include "scene_doc.hpp"
+#include "scene_keys.hpp"
 
 namespace app {
 
@@ -22,10 +23,42 @@ void put_axis(toml::table& t, const char* key, const Axis& a) {
   else t.insert(key, toml::table{{a.mode == Axis::Mode::Stress ? "stress" : a.inertial ? "inertial" : "rate", a.value}});
 }
 
+// The keys of `keys` that have a place in t, with their values; a value outside the
+// key's range (0 rows, every = 0, an empty label, an optional not given) means "not
+// given" and is left out.
+template <class T> toml::table values(const std::vector<Key<T>>& keys, const T& t) {
+  toml::table out;
+  for (const Key<T>& k : keys) {
+    if (!k.ref) continue;
+    const Key<T>& key = k;
+    const auto in_range = [&](double x) { return (key.lo_open ? x > key.lo : x >= key.lo) && x <= key.hi; };
+    // The schema's accessors are for filling: read through the same one here.
+    std::visit(
+        [&](auto* v) {
+          using V = std::remove_pointer_t<decltype(v)>;
+          if constexpr (std::is_same_v<V, std::optional<double>> || std::is_same_v<V, std::optional<long>>) {
+            if (*v) out.insert(key.name, *v->operator->());
+          } else if constexpr (std::is_same_v<V, bool>) {
+            out.insert(key.name, *v);
+          } else if constexpr (std::is_same_v<V, std::string>) {
+            if (!v->empty()) out.insert(key.name, *v);
+          } else if constexpr (std::is_same_v<V, double>) {
+            if (in_range(*v)) out.insert(key.name, *v);
+          } else {  // long, int
+            if (in_range(double(*v))) out.insert(key.name, int64_t(*v));
+          }
+        },
+        k.ref(const_cast<T&>(t)));
+  }
+  return out;
+}
+
 }  // namespace
 
-// Every value the run used, defaults included, in the scene's structure.
+// Every value the run used, defaults included, in the scene's structure: the keys of the
+// schema with a place in the scene, and those read by hand.
 toml::table effective_scene(const Scene& sc) {
+  const Schema& keys = schema();
   const auto& s = sc.sample;
   const auto& d = s.sizes;
   toml::table sample{{"seed", int64_t(s.seed)}, {"sizes", sc.sizes}};
@@ -37,54 +70,32 @@ toml::table effective_scene(const Scene& sc) {
   if (!sc.from_state.empty()) { sample.insert("placement", "state"); sample.insert("state", sc.from_state); }
   else if (s.placement == protocol::SampleSpec::Placement::Grid) { sample.insert("placement", "grid"); sample.insert("grid_spacing", s.grid_spacing); }
   else { sample.insert("placement", "random"); sample.insert("solid_fraction", s.solid_fraction); }
-  toml::table numerics{{"integrator", sc.integrator}, {"dt_fraction", sc.dt_fraction}, {"skin", sc.skin},
-                       {"sort_every", sc.sort_every}, {"check_stability", sc.check_stability}};
+  toml::table numerics = values(keys.numerics, sc);
   if (sc.ranks[0]) numerics.insert("ranks", toml::array{sc.ranks[0], sc.ranks[1]});
-  toml::table t{
-      {"units", toml::table{{"sigma0", sc.units.sigma0}, {"mean_diameter", sc.units.mean_diameter}, {"density", sc.units.density}}},
-      {"sample", sample},
-      {"contact", toml::table{{"kappa", sc.kappa}, {"kn_over_kt", sc.kn_over_kt}}},
-      {"numerics", numerics},
-      {"output", toml::table{{"progress_seconds", sc.progress_seconds}, {"checkpoint_minutes", sc.checkpoint_minutes},
-                             {"checkpoint_steps", int64_t(sc.checkpoint_steps)}}}};
+  toml::table t{{"units", values(keys.units, sc)}, {"sample", sample}, {"contact", values(keys.contact, sc)},
+                {"numerics", numerics}, {"output", values(keys.output, sc)}};
   toml::array stages;
   for (const auto& st : sc.stages) {
-    const auto& u = st.until;
     // Only the keys that act in this stage: the parser refuses the others.
-    toml::table until;
-    if (u.eps11) until.insert("eps11", *u.eps11);
-    if (u.eps22) until.insert("eps22", *u.eps22);
-    if (u.gamma) until.insert("gamma", *u.gamma);
-    if (u.time) until.insert("time", *u.time);
-    if (u.steps) until.insert("steps", int64_t(*u.steps));
-    if (u.sin_phi) until.insert("sin_phi", *u.sin_phi);
-    if (u.tau_over_sigma) until.insert("tau_over_sigma", *u.tau_over_sigma);
-    if (u.equilibrium)
-      until.insert("equilibrium", toml::table{{"stress_tolerance", u.stress_tolerance}, {"ke_ratio", u.ke_ratio},
-                                              {"unbalanced", u.unbalanced}});
-    if (st.measured_end()) until.insert("check_every", int64_t(u.check_every));
-    const auto& o = st.out;
-    toml::table out;
-    if (o.rows) out.insert("rows", int64_t(o.rows));
-    if (o.every_steps) out.insert("every_steps", int64_t(o.every_steps));
-    if (o.every > 0) out.insert("every", o.every);
-    if (!o.snapshots.empty()) out.insert("snapshots", array_of(o.snapshots));
-    for (auto&& [k, v] : {std::pair{"start_state", &o.start_state}, {"end_state", &o.end_state}, {"peak_state", &o.peak_state}})
-      if (!v->empty()) out.insert(k, *v);
-    toml::table stage{{"name", st.name}, {"until", until}, {"output", out}, {"set_reference", st.set_reference}};
+    const auto& u = st.until;
+    toml::table until = values(keys.until, u);
+    if (u.equilibrium) until.insert("equilibrium", values(keys.equilibrium, u));
+    if (!st.measured_end()) until.erase("check_every");
+    toml::table out = values(keys.stage_output, st.out);
+    if (!st.out.snapshots.empty()) out.insert("snapshots", array_of(st.out.snapshots));
+    toml::table stage = values(keys.stage, st);
+    stage.insert("name", st.name);
+    stage.insert("until", until);
+    stage.insert("output", out);
     if (st.kind == protocol::Kind::Shake) {
       stage.insert("kind", "shake");
-      stage.insert("velocity", st.velocity);
+      for (auto&& [k, v] : values(keys.shake, st)) stage.insert(k, v);
     } else {
       stage.insert("kind", "cell");
-      const char* bonds = st.bonds == protocol::Bonds::All ? "all" : st.bonds == protocol::Bonds::None ? "none" : "keep";
-      for (auto&& [k, v] : toml::table{{"mu", st.mu}, {"zeta", st.zeta}, {"rotation", st.rotation}, {"bonds", bonds}})
-        stage.insert(k, v);
-      if (st.cohesion > 0) stage.insert("cohesion", st.cohesion);
+      for (auto&& [k, v] : values(keys.model, st)) stage.insert(k, v);
+      stage.insert("bonds", st.bonds == protocol::Bonds::All ? "all" : st.bonds == protocol::Bonds::None ? "none" : "keep");
       if (st.stress_controlled())
-        for (auto&& [k, v] : toml::table{{"cell_mass", st.cell_mass}, {"cell_damping", st.cell_damping},
-                                         {"max_strain_rate", st.max_strain_rate}})
-          stage.insert(k, v);
+        for (auto&& [k, v] : values(keys.cell, st)) stage.insert(k, v);
       put_axis(stage, "xx", st.xx);
       put_axis(stage, "yy", st.yy);
       put_axis(stage, "xy", st.xy);

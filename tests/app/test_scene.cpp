@@ -2,7 +2,10 @@
 // non-zero and writes nothing.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
+#include <optional>
+#include <variant>
 #include <map>
 #include <set>
 #include <string>
@@ -333,11 +336,84 @@ TEST(App, HelpListsOptions) {
 }
 #endif
 
-// docs/scene.md documents exactly the keys the parser takes: the keys of the tables
-// under each section's heading against app::scene_keys().
-TEST(Scene, DocumentedKeysAreTheParsedKeys) {
+namespace {
+
+// docs/scene.md's key tables: each table row's key, default and range columns.
+struct DocRow { std::string deflt, range; };
+std::map<std::string, std::map<std::string, DocRow>> documented_keys() {
   std::ifstream in(DEM_SCENE_DOC);
-  ASSERT_TRUE(in) << DEM_SCENE_DOC;
+  EXPECT_TRUE(in) << DEM_SCENE_DOC;
+  std::map<std::string, std::map<std::string, DocRow>> doc;
+  std::string heading;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("#", 0) == 0) heading = line;
+    if (line.rfind("| `", 0) != 0) continue;
+    std::vector<std::string> cells;
+    for (size_t a = 1, b; (b = line.find(" |", a)) != std::string::npos; a = b + 2) cells.push_back(line.substr(a + 1, b - a - 1));
+    if (cells.size() < 3) continue;
+    doc[heading][cells[0].substr(1, cells[0].size() - 2)] = {cells[1], cells[2]};
+  }
+  return doc;
+}
+
+// A documented bound: 1e6, -0.9, 2^62, inf.
+double bound(std::string x) {
+  x.erase(0, x.find_first_not_of(' '));
+  x.erase(x.find_last_not_of(' ') + 1);
+  if (x == "inf") return HUGE_VAL;
+  if (x.rfind("2^", 0) == 0) return std::ldexp(1.0, std::stoi(x.substr(2)));
+  return std::stod(x);
+}
+
+// Each schema key with a place in T against its row: the default a default T holds, the
+// range (numbers) or the choices (strings).
+template <class T> void expect_documented(const std::vector<app::Key<T>>& keys, const std::map<std::string, DocRow>& rows,
+                                          const std::string& heading) {
+  T t{};
+  for (const app::Key<T>& k : keys) {
+    if (!k.ref) continue;
+    const auto it = rows.find(k.name);
+    if (it == rows.end()) continue;  // the key check below reports it
+    const DocRow& doc = it->second;
+    const std::string where = heading + ", " + k.name;
+    std::visit([&](auto* v) {
+      using V = std::remove_pointer_t<decltype(v)>;
+      if constexpr (std::is_same_v<V, bool>) {
+        EXPECT_EQ(doc.deflt, *v ? "true" : "false") << where;
+        EXPECT_EQ(doc.range, "bool") << where;
+      } else if constexpr (std::is_same_v<V, std::string>) {
+        EXPECT_EQ(doc.deflt, "`\"" + *v + "\"`") << where;
+        std::string choices;
+        for (const auto& c : k.choices) choices += (choices.empty() ? "`" : ", `") + c + "`";
+        EXPECT_EQ(doc.range, k.choices.empty() ? "label" : choices) << where;
+      } else {
+        double value = 0;
+        bool given = true;
+        if constexpr (std::is_same_v<V, std::optional<double>> || std::is_same_v<V, std::optional<long>>) {
+          given = v->has_value();
+        } else {
+          value = double(*v);
+          given = (k.lo_open ? value > k.lo : value >= k.lo) && value <= k.hi;  // else "not given"
+        }
+        if (given) EXPECT_EQ(bound(doc.deflt), value) << where << ": default " << doc.deflt;
+        else EXPECT_EQ(doc.deflt, "(none)") << where;
+        const size_t comma = doc.range.find(','), close = doc.range.find_first_of("])");
+        ASSERT_TRUE(!doc.range.empty() && (doc.range[0] == '[' || doc.range[0] == '(') && comma < close &&
+                    close != std::string::npos) << where << ": range " << doc.range;
+        EXPECT_EQ(doc.range[0] == '(', k.lo_open) << where << ": range " << doc.range;
+        EXPECT_EQ(bound(doc.range.substr(1, comma - 1)), k.lo) << where << ": range " << doc.range;
+        EXPECT_EQ(bound(doc.range.substr(comma + 1, close - comma - 1)), k.hi) << where << ": range " << doc.range;
+      }
+    }, k.ref(t));
+  }
+}
+
+}  // namespace
+
+// docs/scene.md documents exactly the keys of the schema (app/scene_keys.hpp) under each
+// section's heading, with the defaults and ranges the parser uses.
+TEST(Scene, DocumentedKeysAreTheSchema) {
+  const auto doc = documented_keys();
   const std::vector<std::pair<std::string, std::vector<const char*>>> sections{
       {"## Units: `[units]`", {"units"}},
       {"## The sample: `[sample]`", {"sample"}},
@@ -350,19 +426,26 @@ TEST(Scene, DocumentedKeysAreTheParsedKeys) {
       {"### `kind = \"cell\"`: the cell", {"cell"}},
       {"### `until`: when a stage ends", {"until", "equilibrium"}},
       {"### `output`: what a stage writes", {"stage_output"}}};
-  std::map<std::string, std::set<std::string>> documented;
-  std::string heading;
-  for (std::string line; std::getline(in, line);) {
-    if (line.rfind("#", 0) == 0) heading = line;
-    if (line.rfind("| `", 0) != 0) continue;
-    const size_t end = line.find('`', 3);
-    documented[heading].insert(line.substr(3, end - 3));
-  }
   for (const auto& [h, tables] : sections) {
-    std::set<std::string> want;
+    std::set<std::string> want, have;
     for (const char* t : tables) want.merge(std::set<std::string>(app::scene_keys().at(t)));
-    EXPECT_EQ(documented[h], want) << "docs/scene.md, " << h;
+    if (doc.count(h))
+      for (const auto& row : doc.at(h)) have.insert(row.first);
+    EXPECT_EQ(have, want) << "docs/scene.md, " << h;
   }
+  const app::Schema& s = app::schema();
+  const auto rows = [&](const char* h) { return doc.count(h) ? doc.at(h) : std::map<std::string, DocRow>{}; };
+  expect_documented(s.units, rows("## Units: `[units]`"), "[units]");
+  expect_documented(s.contact, rows("## Contact stiffness: `[contact]`"), "[contact]");
+  expect_documented(s.numerics, rows("## Numerics: `[numerics]`"), "[numerics]");
+  expect_documented(s.output, rows("## Bookkeeping: `[output]`"), "[output]");
+  expect_documented(s.stage, rows("## Stages: `[[stage]]`"), "[[stage]]");
+  expect_documented(s.shake, rows("### `kind = \"shake\"`"), "shake");
+  expect_documented(s.model, rows("### `kind = \"cell\"`: what is modelled"), "model");
+  expect_documented(s.cell, rows("### `kind = \"cell\"`: the cell"), "cell");
+  expect_documented(s.until, rows("### `until`: when a stage ends"), "until");
+  expect_documented(s.equilibrium, rows("### `until`: when a stage ends"), "equilibrium");
+  expect_documented(s.stage_output, rows("### `output`: what a stage writes"), "output");
 }
 
 // The effective scene that summary.json echoes is a scene: each shipped scene's echo
