@@ -87,7 +87,15 @@ class State:
         self.h = self.meta["h"]
         self.h_ref = self.meta.get("h_ref", self.h)
         self.eps11 = 1 - self.h[0, 0] / self.h_ref[0, 0]
+        self.gamma = (self.h[0, 1] - self.h_ref[0, 1]) / self.h_ref[1, 1]
         self._p = self._c = self._a = self._seg = None
+
+    def strain(self, digits=2):
+        """The state's strain for a title: gamma where the cell was sheared more than
+        compressed (eps11 stays 0 in shear), eps11 otherwise."""
+        if abs(self.gamma) > abs(self.eps11):
+            return f"$\\gamma$ = {100 * self.gamma:.{digits}f} %"
+        return f"$\\varepsilon_{{11}}$ = {100 * self.eps11:.{digits}f} %"
 
     @property
     def particles(self):
@@ -452,7 +460,7 @@ def fig6_right(st, save, summary_bands):
     cell_axes(ax, st.h)
     fig.colorbar(ec, ax=ax, fraction=0.046, pad=0.03,
                  label=r"$\varepsilon_q=\sqrt{(\varepsilon_{11}-\varepsilon_{22})^2/4+\varepsilon_{12}^2}$")
-    title = f"{st.label}: $\\varepsilon_{{11}}$ = {100 * st.eps11:.2f} %, local strain since the start of loading"
+    title = f"{st.label}: {st.strain()}, local strain since the start of loading"
     if summary_bands and summary_bands.get("count"):
         title += (f"\n{summary_bands['count']} band(s) at {summary_bands['angle_deg']:.1f} deg "
                   f"(admissible {summary_bands['admissible_angle_deg']:.1f}), width {summary_bands['width_d']:.1f} <d>")
@@ -466,7 +474,7 @@ def fig7(marks, save):
         fig, ax = plt.subplots(figsize=(w, w * st.h[0, 0] / st.h[1, 1]))
         draw_chains(ax, st, w)
         cell_axes(ax, st.h)
-        ax.set_title(f"({letter}) {st.label}: $\\varepsilon_{{11}}$ = {100 * st.eps11:.2f} %; grey cohesive, "
+        ax.set_title(f"({letter}) {st.label}: {st.strain()}; grey cohesive, "
                      f"orange cohesion lost; width ~ $f_{{el}}$", fontsize=8)
         save(fig, "fig7_force_chains_" + st.label)
     if not marks:
@@ -482,7 +490,7 @@ def fig7(marks, save):
         ax = axes[k // cols][k % cols]
         draw_chains(ax, st, w)
         cell_axes(ax, st.h)
-        ax.set_title(f"({letter}) $\\varepsilon_{{11}}$ = {100 * st.eps11:.1f} %", fontsize=9)
+        ax.set_title(f"({letter}) {st.strain(1)}", fontsize=9)
         ax.set_xticks([]); ax.set_yticks([]); ax.set_xlabel(""); ax.set_ylabel("")
     for k in range(n, rows * cols):
         axes[k // cols][k % cols].axis("off")
