@@ -1,6 +1,7 @@
 #include "simulation.hpp"
 
 #include <cmath>
+#include <type_traits>
 
 #include "halo.hpp"
 
@@ -64,17 +65,17 @@ void Simulation::initialize() {
 void Simulation::resume() {
   nl.builds = 0;
   rebuild_if_needed(-1);
-  // compute_forces updates the pair history: evaluated on copies, the state's kept.
+  // compute_forces updates the pair history (springs clipped, bonds of opened pairs
+  // lost): the state's is kept. Contact flags and pair forces are those at these positions.
   const auto keep = [](const auto& v) {
     auto c = Kokkos::create_mirror(typename std::decay_t<decltype(v)>::memory_space(), v);
     Kokkos::deep_copy(c, v);
     return c;
   };
-  auto ft = keep(nl.ft); auto coh = keep(nl.cohesive); auto touching = keep(nl.touching); auto fij = keep(nl.fij);
+  auto ft = keep(nl.ft); auto coh = keep(nl.cohesive);
   last = compute_forces(model, contact, p, nl, cell, 0);
   if (halo) add_ranks(*halo, last);
   Kokkos::deep_copy(nl.ft, ft); Kokkos::deep_copy(nl.cohesive, coh);
-  Kokkos::deep_copy(nl.touching, touching); Kokkos::deep_copy(nl.fij, fij);
 }
 
 void Simulation::run(long n) {

@@ -35,8 +35,8 @@ class Simulation {
   // the model has no friction and the bonds if it has no cohesion.
   void initialize();
   // The start of a run from a state that a run with this model wrote: the neighbour list
-  // and the force sums (last) at the current positions, leaving the integrator's
-  // derivatives, the springs, bonds and contact flags of the state as they are, so that
+  // and the forces and sums (last) at the current positions, leaving the integrator's
+  // derivatives and the pair history (springs, bonds) of the state as they are, so that
   // the run continues the one that wrote it (initialize would recompute them here).
   void resume();
   void step() { run(1); }
