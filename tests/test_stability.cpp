@@ -31,8 +31,8 @@ namespace {
 // The protocol's settling stage (scenes/quick.toml's compress and settle): both diagonal
 // components stress-controlled at sigma0, m_h = mass_ratio x total mass, eta =
 // damping_ratio x 2 sqrt(m_h kn), until the app's equilibrium criteria (max_k |Sigma_kk /
-// sigma0 - 1| < 1e-3, kinetic / elastic energy < 1e-5, mean resultant / mean contact
-// force < 1e-3, checked every 200 steps) or max_steps.
+// sigma0 - 1| < 1e-3, kinetic energy of the load-bearing disks / elastic energy < 1e-5,
+// mean resultant / mean contact force < 1e-3, checked every 200 steps) or max_steps.
 protocol::Stage settle_stage(double mass_ratio, double damping_ratio, long max_steps) {
   protocol::Stage st;
   st.name = "settle";
@@ -108,7 +108,10 @@ SettleResult settle(Simulation& sim, double sigma0, long max_steps) {
   const Mat2 s = sim.last.stress();
   r.stress_err = std::max(std::abs(s.xx / sigma0 - 1), std::abs(s.yy / sigma0 - 1));
   const Energies e = energies(sim.p, sim.nl, sim.cell, sim.contact);
-  const double ke = e.kinetic_translation + e.kinetic_rotation;
+  // The app's criterion: the kinetic energy of the load-bearing disks (rattlers left out).
+  std::vector<char> rattler;
+  coordination(sim.p, sim.nl, sim.model.friction && sim.contact.mu > 0 ? 2 : 3, nullptr, &rattler);
+  const double ke = kinetic_energy_without(sim.p, sim.cell, rattler);
   r.ke_ratio = e.elastic > 0 ? ke / e.elastic : 1;
   r.unbalanced = unbalanced_force(sim.p, sim.nl, sim.cell, sim.contact);
   r.converged = r.stress_err < 1e-3 && r.ke_ratio < 1e-5 && r.unbalanced < 1e-3;
