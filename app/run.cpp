@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -98,10 +99,7 @@ class Runner : public protocol::Sink {
                                    at ? ":" + std::to_string(at) : "", sc_.ranks[0], sc_.ranks[1],
                                    sc_.ranks[0] * sc_.ranks[1], comm_.size()));
     }
-    if (opt_.check_only) {
-      if (root_ && !early_log_.empty()) std::fprintf(stderr, "%s", early_log_.c_str());
-      return 0;
-    }
+    if (opt_.check_only) return 0;  // its warnings are on stderr already
     dem::distribute(sim_, comm_, sc_.ranks[0], sc_.ranks[1]);
     if (comm_.size() > 1) log(fmt::format("{} ranks, a {} x {} grid of the cell", comm_.size(), grid().px, grid().py));
     if (root_) {
@@ -311,6 +309,26 @@ class Runner : public protocol::Sink {
       if (ratio > warn)
         log("warning: " + what + "; dense packings are unstable from about " + (gear ? "0.5" : "0.7") +
             " of it (docs/stability.md)");
+    }
+    check_restitution();
+  }
+
+  // The restitution a stage's damping implies (exp(-pi zeta / sqrt(1 - zeta^2)) for a
+  // head-on impact) is met within 2 % only below dem::restitution_dt_fraction: a warning
+  // per damping ratio beyond it. Quasi-static results are far less sensitive to it
+  // (docs/accuracy.md); the warning says what a collisional reading of zeta would get.
+  void check_restitution() {
+    std::vector<double> zetas;
+    for (const auto& st : sc_.stages) {
+      const double z = st.kind == protocol::Kind::Shake ? 0 : st.zeta;
+      if (std::find(zetas.begin(), zetas.end(), z) != zetas.end()) continue;
+      zetas.push_back(z);
+      const double limit = dem::restitution_dt_fraction(sim_.scheme, z);
+      if (sc_.dt_fraction <= limit) continue;
+      log(fmt::format("warning: [numerics] dt_fraction = {} is above {:.3g}, the largest at which a head-on impact "
+                      "with zeta = {} rebounds within 2 % of its restitution {:.4g} with the {} scheme (the stage {}; "
+                      "docs/accuracy.md, \"Restitution against the time step\")",
+                      sc_.dt_fraction, limit, z, std::exp(-M_PI * z / std::sqrt(1 - z * z)), sc_.integrator, st.name));
     }
   }
 

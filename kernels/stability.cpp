@@ -69,4 +69,23 @@ double stable_omega_dt(Integrator scheme, double zeta) {
   return lo;
 }
 
+double restitution_dt_fraction(Integrator scheme, double zeta) {
+  constexpr int kRows = 25;
+  constexpr double kZeta[kRows] = {0,    0.025, 0.05, 0.075, 0.1, 0.125, 0.15, 0.175, 0.2,  0.225, 0.25, 0.275, 0.3,
+                                   0.35, 0.4,   0.45, 0.5,   0.55, 0.6,  0.65, 0.7,   0.75, 0.8,   0.85, 0.9};
+  // Steps per tc (1 / dt_fraction) that keep the restitution within 2 %.
+  constexpr double kGear[kRows] = {9.39, 12.7, 18.4, 26.8, 35.4, 44.9, 56.9, 61.6, 70.8, 75.1, 82.9, 82.9, 106,
+                                   106,  142,  154,  154,  183,  183,  219,  257,  257,  272,  278,  283};
+  constexpr double kVerlet[kRows] = {8.61, 11.2, 16.9, 23.7, 33.8, 37.3, 49.2, 62.3, 73,  89,   98.3, 109, 116,
+                                     133,  189,  189,  260,  298,  378,  426,  573,  712,  977, 1550, 2790};
+  const double* steps = scheme == Integrator::Gear ? kGear : kVerlet;
+  if (zeta <= kZeta[0]) return 1 / steps[0];
+  for (int k = 1; k < kRows; ++k)
+    if (zeta <= kZeta[k]) {
+      const double w = (zeta - kZeta[k - 1]) / (kZeta[k] - kZeta[k - 1]);
+      return 1 / (steps[k - 1] + w * (steps[k] - steps[k - 1]));
+    }
+  return 1 / steps[kRows - 1];
+}
+
 }  // namespace dem

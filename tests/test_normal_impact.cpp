@@ -53,6 +53,7 @@
 #include <string>
 
 #include "helpers.hpp"
+#include "stability.hpp"
 
 using namespace dem;
 using namespace dem::test;
@@ -95,18 +96,26 @@ double verlet_discrete_duration(double w0, double zeta, double dt) {
   return kPi * dt / theta;
 }
 
-Impact run_impact(double zeta, double r1, double r2, Integrator scheme, bool friction_rotation = false) {
-  const double L = 20, gap = 0.05, v0 = 1.0;  // approach speed v0
-  std::vector<Disk> d(2);
-  d[0] = {8.0, 10.0, r1, 0.5 * v0, 0, 0};
-  d[1] = {8.0 + r1 + r2 + gap, 10.0, r2, -0.5 * v0, 0, 0};
-  Simulation sim = make_sim({real(L), 0, 0, real(L)}, d);
+// dt_fraction: dt / contact_time; shift: added to the initial gap, in steps' travel (the
+// phase of the contact's start within a step).
+Impact run_impact(double zeta, double r1, double r2, Integrator scheme, bool friction_rotation = false,
+                  double dt_fraction = 1.0 / 200, double shift = 0) {
+  const double L = 20, v0 = 1.0;  // approach speed v0
+  const auto disks = [&](double g) {
+    std::vector<Disk> d(2);
+    d[0] = {8.0, 10.0, r1, 0.5 * v0, 0, 0};
+    d[1] = {8.0 + r1 + r2 + g, 10.0, r2, -0.5 * v0, 0, 0};
+    return d;
+  };
+  Simulation sim = make_sim({real(L), 0, 0, real(L)}, disks(0.05));
+  const double gap = 0.05 + shift * v0 * double(sim.contact_time()) * dt_fraction;
+  if (shift != 0) sim = make_sim({real(L), 0, 0, real(L)}, disks(gap));
   sim.contact.zeta = real(zeta);
   sim.contact.mu = 0.5;
   sim.model = dem::ModelFlags::none().with_friction(friction_rotation).with_rotation(friction_rotation).with_damping();
   sim.scheme = scheme;
   sim.initialize();
-  sim.dt = sim.contact_time() / 200;
+  sim.dt = real(sim.contact_time() * dt_fraction);
 
   const double m1 = disk_mass(r1), m2 = disk_mass(r2), meff = m1 * m2 / (m1 + m2);
   const double w0 = std::sqrt(sim.contact.kn / meff);
@@ -297,3 +306,28 @@ TEST(NormalDashpot, FollowsTheRadiiThroughARebuild) {
 }
 
 }  // namespace
+
+// The time step's restitution limit (dem::restitution_dt_fraction, which the app warns
+// against): at it, a head-on impact of equal disks rebounds within 2 % of
+// exp(-pi zeta / sqrt(1 - zeta^2)) at each of 16 phases of its start within a step; at
+// the default dt_fraction 0.1 with zeta 0.1 it does not (measured through the app: up to
+// 6.3 % with Gear, 6.0 % with Verlet, docs/accuracy.md).
+TEST(NormalImpact, RestitutionWithinTwoPercentAtTheTimeStepLimit) {
+  for (const Integrator scheme : {Integrator::Gear, Integrator::Verlet})
+    for (const double zeta : {0.0, 0.05, 0.1, 0.3, 0.6}) {
+      const double f = restitution_dt_fraction(scheme, zeta);
+      double worst = 0;
+      for (int k = 0; k < 16; ++k) {
+        const Impact im = run_impact(zeta, 0.5, 0.5, scheme, false, f, k / 16.0);
+        worst = std::max(worst, std::abs(im.e / im.e_exact - 1));
+      }
+      EXPECT_LE(worst, 0.02) << (scheme == Integrator::Gear ? "Gear" : "Verlet") << " zeta " << zeta << " dt_fraction " << f;
+    }
+  double worst = 0;
+  for (int k = 0; k < 16; ++k) {
+    const Impact im = run_impact(0.1, 0.5, 0.5, Integrator::Gear, false, 0.1, k / 16.0);
+    worst = std::max(worst, std::abs(im.e / im.e_exact - 1));
+  }
+  EXPECT_GT(worst, 0.02) << "the default step is within the limit: the warning would be wrong";
+}
+

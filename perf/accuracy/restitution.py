@@ -457,7 +457,7 @@ def recommendation(st, fm, lk, raw, marg):
     g01, g03 = fm[("gear", 0.1)][0], fm[("gear", 0.3)][0]
     worst_default = st.errors("gear", 0.1, D)["worst"]
     gear_prod = [z * fm[("gear", z)][0] for z in SCAN_ZETAS if z >= 0.05 and fm[("gear", z)][0]]
-    md = ["### Recommendation: a warning, not a new default", "",
+    md = ["### What the run does: a warning, not a new default", "",
           f"No default dt_fraction keeps every allowed zeta (0 to 0.99) within {100 * TOL:g} %: `f_max` "
           f"goes to zero as zeta grows. At the shipped scenes' zeta 0.1 it would take dt_fraction "
           f"{g01:.4g} with Gear ({D / g01:.1f} times the steps of {D:g}), at zeta 0.3 {g03:.4g} "
@@ -465,17 +465,17 @@ def recommendation(st, fm, lk, raw, marg):
           "accurate for what the shipped scenes measure: the dense-packing study above finds the "
           "loading curve at 0.1 within the chaotic noise floor of 0.01, and zeta itself (0.02 to 0.3) "
           "moving the peak by less than the seed spread; there the damper is a dissipation mechanism, "
-          "not a restitution anyone reads off. **So keep the default dt_fraction 0.1, and print a "
-          "warning for every stage (a shaking stage counts as zeta 0) whose "
-          "`1 / dt_fraction < n_min(zeta, scheme)`**: it costs nothing, and a scene that models impacts "
-          "(a collisional flow, a restitution calibration) learns the step it needs. The shipped "
-          f"scenes (Gear, 0.1, zeta 0.1) get it: their binary impacts rebound with up to "
-          f"{pct(worst_default)} % error (the issue's single impact, within 2 % at zeta 0.1, was one "
-          "favourable phase). If that line is judged noise for quasi-static scenes, the alternative "
-          "is to write it to run.log only, not to drop it.", "",
+          "not a restitution anyone reads off. **So the default stays dt_fraction 0.1, and the run "
+          "(and `dem-biaxial --check`) prints a warning, once per damping ratio of its stages (a "
+          "shaking stage counts as zeta 0), when `1 / dt_fraction < n_min(zeta, scheme)`**: it costs "
+          "nothing, and a scene that models impacts (a collisional flow, a restitution calibration) "
+          "learns the step it needs. The shipped scenes (Gear, 0.1, zeta 0.1) get it: their binary "
+          f"impacts rebound with up to {pct(worst_default)} % error (the single impact first "
+          "reported, within 2 % at zeta 0.1, was one favourable phase).", "",
           "**The rule.** `n_min(zeta)` from the table below (the `n_min` column above: the measured "
           "`1 / f_max` with the margin of the check that follows) by linear interpolation in zeta, "
-          "clamped at the ends (`check_time_step`, next to the stability check, per stage with its zeta); warn when "
+          "clamped at the ends (`dem::restitution_dt_fraction` in kernels/stability.cpp, asked by "
+          "app/run.cpp next to the stability check); warn when "
           "`1 / dt_fraction < n_min(zeta)`. Interpolate `n_min` (steps per undamped contact), not "
           "`f_max`: `n_min` is nearly linear in zeta, while `f_max` (about 1/zeta) is convex and its "
           "chords lie above it. In closed form, roughly: worst relative error about "
@@ -526,13 +526,16 @@ def recommendation(st, fm, lk, raw, marg):
     md.append("")
     quiet = float(f"{0.9 * table_limit(lk, 'gear', 0.1):.2g}")
     md.append(
-        "A message in the style of the stability warning: `warning: [stage NAME] zeta = Z: at "
-        "dt_fraction F the SCHEME scheme's restitution of a binary impact can be off exp(-pi zeta / "
-        f"sqrt(1 - zeta^2)) = E by more than {100 * TOL:g} %; dt_fraction <= 1 / n_min keeps it "
-        "within (docs/accuracy.md)`. The unit tests' impacts (tests/test_normal_impact.cpp: 200 "
-        "steps a contact, zeta up to 0.3) are "
+        "The warning: `warning: [numerics] dt_fraction = F is above L, the largest at which a head-on "
+        "impact with zeta = Z rebounds within 2 % of its restitution E with the SCHEME scheme (the "
+        "stage NAME; docs/accuracy.md, ...)`. Tests: `NormalImpact.RestitutionWithinTwoPercentAtTheTimeStepLimit` "
+        "(tests/test_normal_impact.cpp) runs the kernels' impact at the table's limit for zeta 0, "
+        "0.05, 0.1, 0.3 and 0.6 with both schemes at 16 phases (within 2 %), and at the default step "
+        "with zeta 0.1 (beyond it); `App.RestitutionBeyondTheTimeStepLimitWarns`: Gear, zeta 0.1, "
+        f"dt_fraction 0.1 warns, {quiet:g} does not. The unit tests' other impacts (200 steps a "
+        "contact, zeta up to 0.3) are "
         + ("within" if all(1 / table_limit(lk, sc, 0.3) <= 200 for sc in SCHEMES) else "not within")
-        + f" the rule; an app test of it: Gear, zeta 0.1, dt_fraction 0.1 warns, {quiet:g} does not.")
+        + " the rule.")
     return md
 
 

@@ -327,6 +327,22 @@ TEST(App, TimeStepNearPackingLimitWarns) {
                       "single contact's normal (zeta 0.1) mode"), std::string::npos) << text;
 }
 
+// A damping ratio whose restitution the time step misses by more than 2 % is warned
+// about (dem::restitution_dt_fraction), once per ratio; --check says it too.
+TEST(App, RestitutionBeyondTheTimeStepLimitWarns) {
+  for (const char* fraction : {"0.1", "0.025"}) {
+    TempDir d;
+    const auto f = d.write("damped.toml", std::string("[sample]\nn = 30\n[numerics]\ndt_fraction = ") + fraction +
+                                              "\n[[stage]]\nname = \"relax\"\nzeta = 0.1\nuntil = { time = 0.5 }\n");
+    int rc = -1;
+    const std::string text = app_output("--check " + f, &rc);
+    EXPECT_EQ(rc, 0) << text;
+    const std::string want = std::string("warning: [numerics] dt_fraction = ") + fraction +
+                             " is above 0.0282, the largest at which a head-on impact with zeta = 0.1 rebounds within 2 %";
+    EXPECT_EQ(text.find(want) != std::string::npos, std::string(fraction) == "0.1") << text;
+  }
+}
+
 TEST(App, HelpListsOptions) {
   int rc = -1;
   const std::string text = app_output("--help", &rc);
