@@ -354,7 +354,6 @@ class Runner : public protocol::Sink {
       if (st.until.steps) steps = std::min(steps, double(*st.until.steps));
       const int d = st.driver();
       if (d < 0 || st.out.snapshots.empty() || steps == HUGE_VAL) continue;
-      if (st.strain_limit(d) && !(st.until.time || st.until.steps)) continue;
       // The driven strain after `steps`: rate t / t* (engineering strain of xx, yy; gamma of xy).
       const double reach = std::abs(st.axis(d).value) * steps * dt / tu;
       const double last = std::abs(st.out.snapshots.back());

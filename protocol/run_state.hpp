@@ -18,7 +18,8 @@ struct RunFrame {
 };
 
 // One timeseries.csv row. Strains: engineering, from the run's reference, compression
-// positive (gamma = (h12 - h12_ref) / h22_ref); stresses / sigma0, compression positive;
+// positive (gamma = (h12 - h12_ref) / h22_ref); stresses / sigma0, compression positive
+// (s12 positive when it resists positive gamma);
 // time / t*; ke / (sigma0 <d>^2).
 struct Row {
   std::string stage;

@@ -25,7 +25,8 @@ struct Units {
 // eps = 1 - h / h(stage start), compression positive, at a constant rate
 // hdot = -rate h(start) / t*. xy: shear strain gamma = (h12 - h12(start)) / h22(start), at
 // hdot12 = rate h22(start) / t*. Stress: the cell law drives the component towards the
-// target stress (in sigma0, compression positive; xy: the shear stress). h21 is held at
+// target stress (in sigma0, compression positive; xy: the shear stress s12, positive when
+// it resists positive gamma). h21 is held at
 // zero in every stage: h stays upper triangular, which excludes the cell's rigid rotation.
 struct Axis {
   enum class Mode { Fixed, Rate, Stress };
@@ -74,7 +75,7 @@ struct Output {
   std::vector<double> snapshots;  // states at these stage strains (sorted)
   std::string start_state;  // label of a state written once the stage is set up ("" for none)
   std::string end_state;  // label of a state written at the stage end ("" for none)
-  std::string peak_state; // label of the state at the row of largest |q| (|s12| for shear)
+  std::string peak_state; // label of the state at the row of largest resisting stress (measures.hpp, CurvePoint)
 };
 
 struct Stage {
