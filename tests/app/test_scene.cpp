@@ -167,6 +167,37 @@ TEST(Stage, RateOfTheWrongSignForItsStrain) {
   expect_refused("[[stage]]\nname = \"shear\"\nxy = { rate = -1e-3 }\nuntil = { gamma = 0.05 }\n", 4,
                  "[stage shear] until.gamma", "the rate has the wrong sign for this strain: it can never be reached");
 }
+// s12 resists the shear: a ratio of the other sign than xy's rate or stress target is
+// never reached.
+TEST(Stage, ShearStressRatioOfTheWrongSignRefused) {
+  const std::string why = "has the opposite sign of the shear rate of xy: s12 is positive when it resists positive gamma";
+  expect_refused("[[stage]]\nname = \"shear\"\nyy = { stress = 1 }\nxy = { rate = 1e-3 }\n"
+                 "until = { gamma = 0.5, tau_over_sigma = -0.2 }\n", 5, "[stage shear] until.tau_over_sigma", why);
+  expect_refused("[[stage]]\nname = \"shear\"\nyy = { stress = 1 }\nxy = { stress = -0.3 }\n"
+                 "until = { time = 10, tau_over_sigma = 0.2 }\n", 5, "[stage shear] until.tau_over_sigma",
+                 "has the opposite sign of the shear stress target of xy");
+  EXPECT_EQ(error_of("[[stage]]\nname = \"shear\"\nyy = { stress = 1 }\nxy = { rate = -1e-3 }\n"
+                     "until = { gamma = -0.5, tau_over_sigma = -0.2 }\n"), "");
+}
+// A key that does nothing is refused with why.
+TEST(Stage, KeysThatDoNothingRefused) {
+  for (const char* key : {"cell_mass = 0.01", "cell_damping = 0.1", "max_strain_rate = 1e-3"})
+    expect_refused(std::string("[[stage]]\nname = \"load\"\nxx = { rate = 1e-3 }\n") + key + "\nuntil = { eps11 = 0.01 }\n",
+                   4, std::string("[stage load] ") + std::string(key).substr(0, std::string(key).find(' ')),
+                   "does nothing: no component of this stage is stress-controlled");
+  expect_refused("[[stage]]\nname = \"load\"\nxx = { rate = 1e-3 }\nuntil = { eps11 = 0.01, check_every = 50 }\n", 4,
+                 "[stage load] until.check_every", "does nothing: the stage has no measured condition");
+  expect_refused("[[stage]]\nname = \"load\"\nxx = { rate = 1e-3 }\ncohesion = 1\nuntil = { eps11 = 0.01 }\n", 4,
+                 "[stage load] cohesion", "does nothing: no bond exists");
+  expect_refused("[[stage]]\nname = \"bond\"\nxx = { rate = 1e-3 }\ncohesion = 1\nbonds = \"all\"\nuntil = { eps11 = 0.01 }\n"
+                 "[[stage]]\nname = \"free\"\nxx = { rate = 1e-3 }\ncohesion = 1\nbonds = \"none\"\nuntil = { eps11 = 0.01 }\n",
+                 10, "[stage free] cohesion", "does nothing: bonds = \"none\" removes every bond");
+  // The same keys where they act.
+  EXPECT_EQ(error_of("[[stage]]\nname = \"load\"\nxx = { rate = 1e-3 }\nyy = { stress = 1 }\ncell_mass = 0.01\n"
+                     "until = { eps11 = 0.01, sin_phi = 0.3, check_every = 50 }\n"), "");
+  EXPECT_EQ(error_of("[sample]\nplacement = \"state\"\nstate = \"run/state/iso\"\n[[stage]]\nname = \"load\"\n"
+                     "xx = { rate = 1e-3 }\ncohesion = 1\nuntil = { eps11 = 0.01 }\n"), "");
+}
 TEST(Stage, StrainTerminationOnAFixedComponent) {
   expect_refused("[[stage]]\nname = \"shear\"\nxx = \"fixed\"\nyy = { stress = 1 }\nxy = { rate = 1e-3 }\n"
                  "until = { eps11 = 0.01, gamma = 0.05 }\n", 6, "[stage shear] until.eps11",
