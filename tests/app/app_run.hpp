@@ -95,10 +95,18 @@ inline std::string small_scene(const std::string& units_keys = "", const std::st
          "[output]\ncheckpoint_minutes = 0\n" + small_stages();
 }
 
+// `s` as one word of a POSIX shell command line (single quotes; a quote as '\'').
+inline std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
 #ifdef DEM_BIAXIAL_EXE
-// Runs dem-biaxial with `args`, returns stdout+stderr; *rc gets the exit status.
+// Runs dem-biaxial with `args` (a shell command line's words), returns stdout+stderr;
+// *rc gets the exit status. The executable's path may hold spaces (any checkout path).
 inline std::string app_output(const std::string& args, int* rc) {
-  const std::string cmd = std::string(DEM_BIAXIAL_EXE) + " " + args + " 2>&1";
+  const std::string cmd = shell_quote(DEM_BIAXIAL_EXE) + " " + args + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   std::string text;
   if (!p) { *rc = -1; return text; }

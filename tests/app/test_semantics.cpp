@@ -229,11 +229,8 @@ TEST(Semantics, FiguresForAnyFolderName) {
   const std::string name = "it's a \"run\" $(touch pwned)";
   const std::string f = d.write("s.toml", apptest::small_scene());
   const fs::path out = d.path / name;
-  std::string quoted = "'";
-  for (char c : out.string()) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  quoted += "'";
   int rc = -1;
-  const std::string log = apptest::app_output("--threads 1 " + f + " -o " + quoted, &rc);
+  const std::string log = apptest::app_output("--threads 1 " + f + " -o " + apptest::shell_quote(out.string()), &rc);
   ASSERT_EQ(rc, 0) << log;
   EXPECT_EQ(log.find("figure generation failed"), std::string::npos) << log;
   EXPECT_TRUE(fs::exists(out / "figures")) << log;
