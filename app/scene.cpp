@@ -132,19 +132,18 @@ class Reader {
   template <class T> void values(const std::vector<Key<T>>& keys, T& t) const {
     for (const Key<T>& k : keys) {
       if (!k.ref || !has(k.name)) continue;
-      const Key<T>& key = k;  // not the loop variable: clang 14 cannot capture a structured name
       std::visit(
           [&](auto* v) {
             using V = std::remove_pointer_t<decltype(v)>;
             if constexpr (std::is_same_v<V, double> || std::is_same_v<V, std::optional<double>>) {
-              number(key.name, *v, key.lo, key.hi, key.lo_open);
+              number(k.name, *v, k.lo, k.hi, k.lo_open);
             } else if constexpr (std::is_same_v<V, bool>) {
-              boolean(key.name, *v);
+              boolean(k.name, *v);
             } else if constexpr (std::is_same_v<V, std::string>) {
-              string(key.name, *v, key.choices);
+              string(k.name, *v, k.choices);
             } else {  // long, int, std::optional<long>
               long x = 0;
-              integer(key.name, x, long(key.lo), long(key.hi));
+              integer(k.name, x, long(k.lo), long(k.hi));
               if constexpr (std::is_same_v<V, int>) *v = int(x);
               else *v = x;
             }

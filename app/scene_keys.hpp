@@ -17,7 +17,9 @@ namespace app {
 // A key of a table that fills a T. ref: where its value lives in T (its default is what a
 // default T holds); nullptr for the keys the parser reads by hand (sub-tables, arrays,
 // a component's control, paths, kinds and enums). Numbers: in [lo, hi] ((lo, hi] with
-// lo_open); strings: one of `choices` when given.
+// lo_open); a default outside the range means "not given" (0 rows, every = 0) and is not
+// echoed, as an empty string or an unset optional is not. Strings: one of `choices`
+// when given.
 template <class T> struct Key {
   using Ref = std::variant<double*, long*, int*, bool*, std::string*, std::optional<double>*, std::optional<long>*>;
   using Access = Ref (*)(T&);
@@ -26,7 +28,6 @@ template <class T> struct Key {
   double lo = 0, hi = 0;
   bool lo_open = false;
   std::vector<std::string> choices;
-  // The value's default is "not given" (a number outside its range, an empty string): not echoed.
 };
 
 struct Schema {

@@ -30,22 +30,21 @@ template <class T> toml::table values(const std::vector<Key<T>>& keys, const T& 
   toml::table out;
   for (const Key<T>& k : keys) {
     if (!k.ref) continue;
-    const Key<T>& key = k;
-    const auto in_range = [&](double x) { return (key.lo_open ? x > key.lo : x >= key.lo) && x <= key.hi; };
+    const auto in_range = [&](double x) { return (k.lo_open ? x > k.lo : x >= k.lo) && x <= k.hi; };
     // The schema's accessors are for filling: read through the same one here.
     std::visit(
         [&](auto* v) {
           using V = std::remove_pointer_t<decltype(v)>;
           if constexpr (std::is_same_v<V, std::optional<double>> || std::is_same_v<V, std::optional<long>>) {
-            if (*v) out.insert(key.name, *v->operator->());
+            if (*v) out.insert(k.name, *v->operator->());
           } else if constexpr (std::is_same_v<V, bool>) {
-            out.insert(key.name, *v);
+            out.insert(k.name, *v);
           } else if constexpr (std::is_same_v<V, std::string>) {
-            if (!v->empty()) out.insert(key.name, *v);
+            if (!v->empty()) out.insert(k.name, *v);
           } else if constexpr (std::is_same_v<V, double>) {
-            if (in_range(*v)) out.insert(key.name, *v);
+            if (in_range(*v)) out.insert(k.name, *v);
           } else {  // long, int
-            if (in_range(double(*v))) out.insert(key.name, int64_t(*v));
+            if (in_range(double(*v))) out.insert(k.name, int64_t(*v));
           }
         },
         k.ref(const_cast<T&>(t)));
