@@ -24,12 +24,20 @@ template <int N> void add_ranks(const Halo* halo, double (&v)[N]) {
 }  // namespace
 
 Energies energies(const Particles& p, const NeighborList& nl, const Cell& cell, const ContactParams& c,
-                  const Halo* halo) {
+                  const Halo* halo, const std::vector<char>* excluded) {
   Energies e;
   const Mat2 h = cell.h;
   auto v = p.v; auto r = p.radius; auto om = p.omega;
   const DiskMaterial mat = p.material;
+  View1<int> drop("dem::excluded", excluded ? p.n : 0);
+  if (excluded) {
+    auto hd = Kokkos::create_mirror_view(drop);
+    for (int i = 0; i < p.n; ++i) hd(i) = (*excluded)[size_t(i)];
+    Kokkos::deep_copy(drop, hd);
+  }
+  const bool masked = excluded != nullptr;
   const auto kin = ordered_sum<Sums<2>>("dem::kinetic_energy", p.n, KOKKOS_LAMBDA(int i, Sums<2>& acc) {
+    if (masked && drop(i)) return;
     const Vec2 vr = h * Vec2{v(i, 0), v(i, 1)};
     acc.v[0] += real(0.5) * mat.mass(r(i)) * dot(vr, vr);
     acc.v[1] += real(0.5) * mat.inertia(r(i)) * om(i) * om(i);
@@ -157,22 +165,6 @@ Coordination coordination(const Particles& p, const NeighborList& nl, int min_co
   out.z = total > 0 ? real(2 * v[0] / total) : 0;
   out.z_no_rattlers = kept > 0 ? real(2 * v[2] / kept) : 0;
   return out;
-}
-
-real kinetic_energy_without(const Particles& p, const Cell& cell, const std::vector<char>& excluded, const Halo* halo) {
-  const auto H = Kokkos::HostSpace();
-  auto v = Kokkos::create_mirror_view_and_copy(H, p.v);
-  auto om = Kokkos::create_mirror_view_and_copy(H, p.omega);
-  auto r = Kokkos::create_mirror_view_and_copy(H, p.radius);
-  const Mat2 h = cell.h;
-  double ke[1] = {0};
-  for (int i = 0; i < p.n; ++i) {
-    if (excluded[size_t(i)]) continue;
-    const Vec2 vr = h * Vec2{v(i, 0), v(i, 1)};
-    ke[0] += 0.5 * double(p.material.mass(r(i))) * double(dot(vr, vr)) + 0.5 * double(p.material.inertia(r(i))) * double(om(i)) * double(om(i));
-  }
-  add_ranks(halo, ke);
-  return real(ke[0]);
 }
 
 }  // namespace dem

@@ -18,8 +18,10 @@ struct Energies {
   real total() const { return kinetic_translation + kinetic_rotation + elastic; }
 };
 
+// excluded (optional): flags of the owned particles, 1 to leave one out of the kinetic
+// energies (coordination's rattlers: the load-bearing disks' kinetic energy).
 Energies energies(const Particles& p, const NeighborList& nl, const Cell& cell, const ContactParams& c,
-                  const Halo* halo = nullptr);
+                  const Halo* halo = nullptr, const std::vector<char>* excluded = nullptr);
 
 // Mean |F_i| over particles divided by the mean elastic normal force over contacts.
 real unbalanced_force(const Particles& p, const NeighborList& nl, const Cell& cell, const ContactParams& c,
@@ -42,9 +44,5 @@ struct Coordination {
 Coordination coordination(const Particles& p, const NeighborList& nl, int min_contacts, const Halo* halo = nullptr,
                           std::vector<char>* rattlers = nullptr);
 
-// Kinetic energy (translation and rotation) of the owned particles whose flag is 0, over
-// all ranks: the load-bearing disks' when the flags are coordination's rattlers.
-real kinetic_energy_without(const Particles& p, const Cell& cell, const std::vector<char>& excluded,
-                            const Halo* halo = nullptr);
 
 }  // namespace dem

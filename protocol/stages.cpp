@@ -227,12 +227,12 @@ bool Protocol::measured_end(const Stage& st, Sink& sink) {
   if (st.yy.mode == Axis::Mode::Stress) ds = std::max(ds, std::abs(s.yy / s0 - st.yy.value));
   if (st.xy.mode == Axis::Mode::Stress) ds = std::max(ds, std::abs(s12 - st.xy.value));
   const dem::Halo* halo = sim_.halo.get();
-  const auto en = dem::energies(sim_.p, sim_.nl, sim_.cell, sim_.contact, halo);
   // The kinetic energy of the load-bearing disks: a rattler (SPEC.md's rule, as z without
   // rattlers counts them) moves or spins freely in its cage and need not come to rest.
   std::vector<char> rattler;
   dem::coordination(sim_.p, sim_.nl, min_contacts(), halo, &rattler);
-  const double ke = double(dem::kinetic_energy_without(sim_.p, sim_.cell, rattler, halo));
+  const auto en = dem::energies(sim_.p, sim_.nl, sim_.cell, sim_.contact, halo, &rattler);
+  const double ke = double(en.kinetic_translation + en.kinetic_rotation);
   const double ker = en.elastic > 0 ? ke / double(en.elastic) : 1;
   const double unb = double(dem::unbalanced_force(sim_.p, sim_.nl, sim_.cell, sim_.contact, halo));
   sink.progress(fmt::format("|S/s0-T| {:.1e} ke/el {:.1e} unb {:.1e}", ds, ker, unb), -1);

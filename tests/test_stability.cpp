@@ -107,11 +107,11 @@ SettleResult settle(Simulation& sim, double sigma0, long max_steps) {
   r.steps = run.loop.step;
   const Mat2 s = sim.last.stress();
   r.stress_err = std::max(std::abs(s.xx / sigma0 - 1), std::abs(s.yy / sigma0 - 1));
-  const Energies e = energies(sim.p, sim.nl, sim.cell, sim.contact);
   // The app's criterion: the kinetic energy of the load-bearing disks (rattlers left out).
   std::vector<char> rattler;
   coordination(sim.p, sim.nl, sim.model.friction && sim.contact.mu > 0 ? 2 : 3, nullptr, &rattler);
-  const double ke = kinetic_energy_without(sim.p, sim.cell, rattler);
+  const Energies e = energies(sim.p, sim.nl, sim.cell, sim.contact, nullptr, &rattler);
+  const double ke = e.kinetic_translation + e.kinetic_rotation;
   r.ke_ratio = e.elastic > 0 ? ke / e.elastic : 1;
   r.unbalanced = unbalanced_force(sim.p, sim.nl, sim.cell, sim.contact);
   r.converged = r.stress_err < 1e-3 && r.ke_ratio < 1e-5 && r.unbalanced < 1e-3;
