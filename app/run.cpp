@@ -343,17 +343,12 @@ class Runner : public protocol::Sink {
         const int at = sc_.line_of(fmt::format("stage[{}].{}", i, key));
         return fmt::format("{}:{}: [stage {}] {}", sc_.file, at ? at : st.line, st.name, key);
       };
-      double steps = HUGE_VAL;
-      if (st.until.time) {
-        steps = *st.until.time * tu / dt;
-        if (!(steps < 0x1p62))
-          throw SceneError(fmt::format("{}: {:g} t* is {:.3g} steps of dt = {:.3g} t*, more than 2^62", where("until.time"),
-                                       *st.until.time, steps, dt / tu));
-        steps = std::ceil(steps);
-      }
-      if (st.until.steps) steps = std::min(steps, double(*st.until.steps));
+      if (st.until.time && !(*st.until.time * tu / dt < 0x1p62))
+        throw SceneError(fmt::format("{}: {:g} t* is {:.3g} steps of dt = {:.3g} t*, more than 2^62", where("until.time"),
+                                     *st.until.time, *st.until.time * tu / dt, dt / tu));
+      const double steps = st.length_in_steps(tu, dt);
       const int d = st.driver();
-      if (d < 0 || st.out.snapshots.empty() || steps == HUGE_VAL) continue;
+      if (d < 0 || st.out.snapshots.empty() || steps < 0) continue;
       // The driven strain after `steps`: rate t / t* (engineering strain of xx, yy; gamma of xy).
       const double reach = std::abs(st.axis(d).value) * steps * dt / tu;
       const double last = std::abs(st.out.snapshots.back());

@@ -3,6 +3,7 @@
 // stresses in sigma0, rates in 1 / t*, times in t*, lengths in <d>. Plain data: the
 // scene parser fills it, protocol/stages runs it.
 #pragma once
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <optional>
@@ -110,6 +111,15 @@ struct Stage {
     bool m = until.equilibrium || until.sin_phi || until.tau_over_sigma;
     for (int k = 0; k < 3; ++k) m = m || (k != driver() && strain_limit(k));
     return m;
+  }
+  // The stage's length in steps when a time or a step count ends it (the smaller: the
+  // time rounded up to whole steps), -1 when neither does. tu: the time unit t*, dt: the
+  // time step, both in the scene's units.
+  double length_in_steps(double tu, double dt) const {
+    double n = -1;
+    if (until.time) n = std::ceil(*until.time * tu / dt);
+    if (until.steps) n = n < 0 ? double(*until.steps) : std::min(n, double(*until.steps));
+    return n;
   }
   const Axis& axis(int k) const { return k == 0 ? xx : k == 1 ? yy : xy; }
   const std::optional<double>& strain_limit(int k) const { return k == 0 ? until.eps11 : k == 1 ? until.eps22 : until.gamma; }

@@ -153,9 +153,7 @@ void Protocol::advance_stage(const Stage& st, Sink& sink) {
   const Until& u = st.until;
   const int drv = st.driver();
   const double dir = st.direction(), tu = units_.time();
-  long fixed = -1;  // the stage's length in steps when a time or a step count ends it
-  if (u.time) fixed = long(std::ceil(*u.time * tu / sim_.dt));
-  if (u.steps) fixed = fixed < 0 ? *u.steps : std::min(fixed, *u.steps);
+  const long fixed = long(st.length_in_steps(tu, double(sim_.dt)));  // -1: no time or step count ends it
   const long every = st.out.rows > 0 ? std::max(1L, fixed / st.out.rows) : st.out.every_steps;
   const bool checks = st.measured_end();
   const long check = u.check_every;
